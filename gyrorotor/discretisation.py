@@ -1,0 +1,200 @@
+"""The discretised beam-tip-body system, shared by every discretisation.
+
+Both the Galerkin model (:mod:`gyrorotor.galerkin`) and the finite-element
+model (:mod:`gyrorotor.fem`) produce a :class:`Discretisation`: the matrices of
+the second-order equation of motion (Eq. 2.19a, with the sign of ERRATA.md)
+
+    M q'' + W G q' + (K - W^2 C) q = 0,
+
+with ``M``, ``K``, ``C`` symmetric and ``G`` skew, plus row vectors that
+evaluate the beam fields u1, u2, theta1, theta2 at any station x in [0, 1]
+and the tip-body quantities u1c, u2c, Theta1, Theta2 (Eq. 2.2, linearised).
+Every analysis (modes, critical speeds, sweeps, state-space export) takes a
+:class:`Discretisation` or builds one with :func:`discretise`.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from abc import ABC, abstractmethod
+from functools import cached_property
+from typing import Literal
+
+import numpy as np
+import scipy.linalg as sla
+
+from .params import BeamTipBody
+
+__all__ = [
+    "FIELDS",
+    "TIP_QUANTITIES",
+    "Discretisation",
+    "Field",
+    "Method",
+    "TipQuantity",
+    "as_model",
+    "check_count",
+    "check_speed",
+    "discretise",
+]
+
+Field = Literal["u1", "u2", "theta1", "theta2"]
+TipQuantity = Literal["u1c", "u2c", "Theta1", "Theta2"]
+Method = Literal["galerkin", "fem"]
+FIELDS: tuple[str, ...] = ("u1", "u2", "theta1", "theta2")
+TIP_QUANTITIES: tuple[str, ...] = ("u1c", "u2c", "Theta1", "Theta2")
+
+
+def check_speed(speed: object, name: str = "speed") -> float:
+    """Return ``speed`` as a float, raising for non-real or non-finite values."""
+    if isinstance(speed, bool) or not isinstance(speed, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(speed).__name__} {speed!r}")
+    value = float(speed)
+    if not math.isfinite(value):
+        raise ValueError(f"{name}={speed!r} is invalid: must be finite")
+    return value
+
+
+def check_count(name: str, value: object, minimum: int = 1) -> int:
+    """Return ``value`` as an int, raising unless it is an integer >= ``minimum``."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an integer, got {type(value).__name__} {value!r}")
+    if value < minimum:
+        raise ValueError(f"{name}={value!r} is invalid: must be >= {minimum}")
+    return int(value)
+
+
+class Discretisation(ABC):
+    """Matrices and evaluation rows of a discretised beam-tip-body system.
+
+    Parameters
+    ----------
+    params : BeamTipBody
+        The nondimensional parameters that were discretised.
+    M, G, K, C : ndarray, shape (ndof, ndof)
+        Mass, gyroscopic (skew), stiffness and centripetal matrices.
+    K_shear : ndarray, shape (ndof, ndof)
+        The shear-strain part of ``K`` (``q^T K_shear q / q^T K q`` is the
+        shear strain energy ratio of Eq. 2.25).  Zero for ``kappa = inf``.
+    dofs : tuple of str
+        One name per generalised coordinate (used for state names).
+    """
+
+    method: str = ""
+
+    def __init__(
+        self,
+        params: BeamTipBody,
+        M: np.ndarray,
+        G: np.ndarray,
+        K: np.ndarray,
+        C: np.ndarray,
+        K_shear: np.ndarray,
+        dofs: tuple[str, ...],
+    ) -> None:
+        if not isinstance(params, BeamTipBody):
+            raise TypeError(f"params must be a BeamTipBody, got {type(params).__name__}")
+        ndof = len(dofs)
+        for name, mat in (("M", M), ("G", G), ("K", K), ("C", C), ("K_shear", K_shear)):
+            if np.shape(mat) != (ndof, ndof):
+                raise ValueError(f"{name} has shape {np.shape(mat)}, expected {(ndof, ndof)}")
+        self.params = params
+        self.M, self.G, self.K, self.C, self.K_shear = (
+            np.asarray(a, dtype=float) for a in (M, G, K, C, K_shear)
+        )
+        self.dofs = tuple(dofs)
+
+    @property
+    def ndof(self) -> int:
+        """Number of generalised coordinates."""
+        return len(self.dofs)
+
+    @abstractmethod
+    def field_rows(self, field: Field, x: float | np.ndarray, derivative: int = 0) -> np.ndarray:
+        """Rows ``R`` with ``R @ q`` = the field (or its x-derivative) at the stations ``x``.
+
+        Returns shape ``(len(x), ndof)`` for array ``x`` and ``(ndof,)`` for scalar ``x``.
+        """
+
+    def tip_rows(self, name: TipQuantity) -> np.ndarray:
+        """Row ``r`` with ``r @ q`` = a tip-body quantity (Eq. 2.2, linearised).
+
+        ``u1c = u1(1) + d theta2(1)``, ``u2c = u2(1) - d theta1(1)``,
+        ``Theta1 = theta1(1)``, ``Theta2 = theta2(1)``.
+        """
+        d = self.params.d
+        if name == "u1c":
+            return self.field_rows("u1", 1.0) + d * self.field_rows("theta2", 1.0)
+        if name == "u2c":
+            return self.field_rows("u2", 1.0) - d * self.field_rows("theta1", 1.0)
+        if name == "Theta1":
+            return self.field_rows("theta1", 1.0)
+        if name == "Theta2":
+            return self.field_rows("theta2", 1.0)
+        raise ValueError(f"tip quantity {name!r} is unknown; valid names: {TIP_QUANTITIES}")
+
+    @cached_property
+    def _minv(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        factor = sla.cho_factor(self.M)
+        solve = lambda B: sla.cho_solve(factor, B)  # noqa: E731
+        return solve(self.K), solve(self.C), solve(self.G)
+
+    def stiffness(self, speed: float) -> np.ndarray:
+        """Effective stiffness ``K - W^2 C`` at spin speed ``W``."""
+        W = check_speed(speed)
+        return self.K - W * W * self.C
+
+    def state_matrix(self, speed: float) -> np.ndarray:
+        """First-order matrix ``A`` for the state ``[q, q']`` (undamped)."""
+        W = check_speed(speed)
+        mk, mc, mg = self._minv
+        n = self.ndof
+        A = np.zeros((2 * n, 2 * n))
+        A[:n, n:] = np.eye(n)
+        A[n:, :n] = -(mk - W * W * mc)
+        A[n:, n:] = -W * mg
+        return A
+
+    def eigenvalues(self, speed: float) -> np.ndarray:
+        """Eigenvalues of the first-order system at spin speed ``W``."""
+        return sla.eigvals(self.state_matrix(speed), overwrite_a=True, check_finite=False)
+
+    def eig(self, speed: float) -> tuple[np.ndarray, np.ndarray]:
+        """Eigenvalues and right eigenvectors (columns, state ``[q, q']``) at ``W``."""
+        return sla.eig(self.state_matrix(speed), overwrite_a=True, check_finite=False)
+
+
+def discretise(
+    params: BeamTipBody,
+    method: Method = "galerkin",
+    n: int = 25,
+    elements: int = 60,
+) -> Discretisation:
+    """Discretise ``params`` with the Galerkin method (``n`` polynomials per
+    field) or with Timoshenko finite elements (``elements`` elements)."""
+    if method == "galerkin":
+        from .galerkin import galerkin
+
+        return galerkin(params, n=n)
+    if method == "fem":
+        from .fem import fem
+
+        return fem(params, elements=elements)
+    raise ValueError(f"method={method!r} is unknown; valid methods: 'galerkin', 'fem'")
+
+
+def as_model(
+    system: BeamTipBody | Discretisation,
+    method: Method = "galerkin",
+    n: int = 25,
+    elements: int = 60,
+) -> Discretisation:
+    """Return ``system`` if it is already discretised, else :func:`discretise` it."""
+    if isinstance(system, Discretisation):
+        return system
+    if isinstance(system, BeamTipBody):
+        return discretise(system, method=method, n=n, elements=elements)
+    raise TypeError(
+        f"expected a BeamTipBody or a Discretisation, got {type(system).__name__}"
+    )

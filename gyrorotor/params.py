@@ -1,0 +1,210 @@
+"""Nondimensional parameters of the spinning beam with a rigid tip body (Eq. 2.10).
+
+The beam is a cantilevered Timoshenko beam of length L spinning about its axis
+E3 at speed Omega.  The nondimensional groups are (Eq. 2.10)
+
+==========  ==========================================  ========================
+name        definition                                  meaning
+==========  ==========================================  ========================
+``kappa``   G A L^2 / (E I11)                           shear stiffness
+``mu``      I11 / (A L^2)                               rotary inertia
+``alpha``   I22 / I11                                   bending asymmetry
+``k13``     shear correction factor, plane (1, 3)
+``k23``     shear correction factor, plane (2, 3)
+``eta``     M / (rho A L)                               tip-body mass
+``nu11``    J11 / (rho A L^3)                           tip-body inertia about e1
+``nu22``    J22 / (rho A L^3)                           tip-body inertia about e2
+``nu33``    J33 / (rho A L^3)                           tip-body inertia about e3
+``d``       d / L                                       mass-centre offset
+==========  ==========================================  ========================
+
+Time is scaled by ``sqrt(rho A L^4 / (E I11))`` and lengths by ``L``; the
+optional :class:`Scales` carry those factors for conversion to SI units.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import warnings
+from dataclasses import dataclass, field, fields
+
+__all__ = [
+    "ASYMMETRIC",
+    "SYMMETRIC",
+    "BeamTipBody",
+    "PhysicalityWarning",
+    "Scales",
+]
+
+
+class PhysicalityWarning(UserWarning):
+    """Parameters are computable but describe no physical rigid body."""
+
+
+@dataclass(frozen=True)
+class Scales:
+    """Conversion factors between nondimensional and SI quantities.
+
+    Parameters
+    ----------
+    frequency : float
+        ``sqrt(E I11 / (rho A L^4))`` in rad/s.  A nondimensional frequency or
+        speed times this value is in rad/s; nondimensional time divided by it
+        is in seconds.
+    length : float
+        Beam length L in m.  Nondimensional displacements times L are in m.
+    force : float
+        Force scale ``E I11 / L^2`` in N (generalised forces of the
+        nondimensional equations times this value are in N).
+    """
+
+    frequency: float
+    length: float
+    force: float
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            _check_real(f.name, getattr(self, f.name))
+            value = getattr(self, f.name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"Scales.{f.name}={value!r} is invalid: must be finite and > 0")
+
+    @property
+    def moment(self) -> float:
+        """Moment scale ``E I11 / L`` in N m."""
+        return self.force * self.length
+
+
+def _check_real(name: str, value: object) -> None:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
+
+
+@dataclass(frozen=True)
+class BeamTipBody:
+    """Nondimensional parameters of Eq. 2.10 (see the module docstring).
+
+    Validation happens on construction.  ``kappa`` may be ``math.inf`` (a
+    shear-rigid Rayleigh beam); with ``mu = 0`` as well it is the
+    Euler-Bernoulli beam.  Principal inertias that violate the rigid-body
+    triangle inequalities emit a :class:`PhysicalityWarning` but remain
+    computable, since the dissertation's parametric studies use them.
+
+    Parameters
+    ----------
+    kappa : float
+        Shear stiffness ``G A L^2 / (E I11)``, > 0, may be ``math.inf``.
+    mu : float
+        Rotary inertia ``I11 / (A L^2)``, > 0 (0 only with ``kappa = inf``).
+    alpha : float
+        ``I22 / I11``, > 0.
+    k13, k23 : float
+        Shear correction factors, > 0.
+    eta : float
+        Tip mass ratio ``M / (rho A L)``, >= 0.
+    nu11, nu22, nu33 : float
+        Tip-body principal inertias ``J_ii / (rho A L^3)``, >= 0.
+    d : float
+        Offset of the tip-body mass centre from the beam tip, ``d / L``, >= 0.
+    scales : Scales or None
+        SI conversion factors, set by ``from_geometry``; not compared.
+
+    Examples
+    --------
+    >>> from dataclasses import replace
+    >>> from gyrorotor.params import SYMMETRIC
+    >>> bare = replace(SYMMETRIC, eta=0.0, nu11=0.0, nu22=0.0, nu33=0.0, d=0.0)
+    >>> bare.eta
+    0.0
+    """
+
+    kappa: float
+    mu: float
+    alpha: float
+    k13: float
+    k23: float
+    eta: float
+    nu11: float
+    nu22: float
+    nu33: float
+    d: float
+    scales: Scales | None = field(default=None, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            if f.name == "scales":
+                continue
+            value = getattr(self, f.name)
+            _check_real(f.name, value)
+            if math.isnan(value) or (math.isinf(value) and f.name != "kappa"):
+                raise ValueError(f"{f.name}={value!r} is invalid: must be finite")
+        if self.scales is not None and not isinstance(self.scales, Scales):
+            raise TypeError(f"scales must be a Scales instance or None, got {self.scales!r}")
+        for name in ("kappa", "alpha", "k13", "k23"):
+            value = getattr(self, name)
+            if not value > 0:
+                raise ValueError(f"{name}={value!r} is invalid: must be > 0")
+        if self.mu < 0:
+            raise ValueError(f"mu={self.mu!r} is invalid: must be >= 0")
+        if self.mu == 0 and math.isfinite(self.kappa):
+            raise ValueError(
+                f"mu=0 with kappa={self.kappa!r} is invalid: mu = 0 is allowed only with "
+                "kappa = inf (finite shear stiffness with massless rotations is singular)"
+            )
+        for name in ("eta", "nu11", "nu22", "nu33", "d"):
+            value = getattr(self, name)
+            if value < 0:
+                raise ValueError(f"{name}={value!r} is invalid: must be >= 0")
+        n1, n2, n3 = self.nu11, self.nu22, self.nu33
+        for a, b, c, text in (
+            (n1, n2, n3, "nu11 + nu22 >= nu33"),
+            (n2, n3, n1, "nu22 + nu33 >= nu11"),
+            (n3, n1, n2, "nu33 + nu11 >= nu22"),
+        ):
+            if a + b < c * (1 - 1e-12):
+                warnings.warn(
+                    f"tip-body inertias violate the rigid-body triangle inequality {text} "
+                    f"(nu11={n1}, nu22={n2}, nu33={n3}); no rigid body has these inertias",
+                    PhysicalityWarning,
+                    stacklevel=3,
+                )
+
+    @property
+    def symmetric(self) -> bool:
+        """True when ``alpha = 1``, ``k13 = k23`` and ``nu11 = nu22``."""
+        return self.alpha == 1 and self.k13 == self.k23 and self.nu11 == self.nu22
+
+    @property
+    def shear_rigid(self) -> bool:
+        """True for ``kappa = inf`` (no shear deformation)."""
+        return math.isinf(self.kappa)
+
+
+# Sec. 2.3: the printed nondimensional sets.  kappa, mu and eta are the
+# rectangular system's values, used for both systems (see ERRATA.md).
+SYMMETRIC = BeamTipBody(
+    kappa=201.1069,
+    mu=0.001876,
+    alpha=1.0,
+    k13=0.4355,
+    k23=0.4355,
+    eta=0.5068,
+    nu11=0.00258875,
+    nu22=0.00258875,
+    nu33=0.00385782,
+    d=0.0625,
+)
+
+ASYMMETRIC = BeamTipBody(
+    kappa=201.1069,
+    mu=0.001876,
+    alpha=1.4860,
+    k13=0.4355,
+    k23=0.4355,
+    eta=0.5068,
+    nu11=0.003299,
+    nu22=0.002144,
+    nu33=0.004124,
+    d=0.0625,
+)
