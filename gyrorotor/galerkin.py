@@ -221,8 +221,8 @@ def galerkin(
     >>> from gyrorotor.params import SYMMETRIC
     >>> model = galerkin(SYMMETRIC, n=10)
     >>> w = np.sort(model.eigenvalues(0.0).imag)
-    >>> round(float(w[w > 0][0]), 3)  # Table 4.1: 1.8476
-    1.848
+    >>> round(float(w[w > 0][0]), 4)  # ERRATA.md: 1.8475 (Table 4.1 prints 1.8476)
+    1.8475
     """
     if not isinstance(params, BeamTipBody):
         raise TypeError(f"params must be a BeamTipBody, got {type(params).__name__}")
