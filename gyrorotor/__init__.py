@@ -8,6 +8,35 @@ Import from the package: ``import gyrorotor as g``.
 from .discretisation import Discretisation, as_model, discretise
 from .params import ASYMMETRIC, SYMMETRIC, BeamTipBody, PhysicalityWarning, Scales
 
+# --- gyrorotor core (issue 2): Galerkin model, modes, critical speeds ---
+from .galerkin import GalerkinModel, galerkin
+from .modal import (
+    classify_stability,
+    normalise_modes,
+    orbit_direction,
+    orbit_ratio,
+    select_modes,
+    shear_energy_ratio,
+)
+from .modes import Modes, critical_speeds, modes
+from .plotting import modes_plot
+
+_CORE = [
+    "GalerkinModel",
+    "Modes",
+    "classify_stability",
+    "critical_speeds",
+    "galerkin",
+    "modes",
+    "modes_plot",
+    "normalise_modes",
+    "orbit_direction",
+    "orbit_ratio",
+    "select_modes",
+    "shear_energy_ratio",
+]
+# --- end gyrorotor core ---
+
 __all__ = [
     "ASYMMETRIC",
     "SYMMETRIC",
@@ -17,4 +46,5 @@ __all__ = [
     "Scales",
     "as_model",
     "discretise",
+    *_CORE,
 ]

@@ -1,5 +1,11 @@
 """Critical speeds and vibration modes of the spinning beam (Secs. 2.3.1, 2.3.2).
 
+:func:`modes` solves the first-order eigenproblem at one spin speed and returns
+a :class:`Modes` result: eigenvalues, natural frequencies, complex mode shapes
+normalised as in Sec. 2.3.2, orbit directions, the shear strain energy ratio
+chi (Eq. 2.25) and the stability class of each eigenvalue.  The helpers it
+uses are public in :mod:`gyrorotor.modal`.
+
 :func:`critical_speeds` solves ``det(K - W^2 C) = 0`` as one symmetric-definite
 generalised eigenproblem ``C v = sigma K v`` with ``sigma = 1 / W^2`` (``K`` is
 positive definite), so no speed scanning is needed and degenerate critical
@@ -8,13 +14,195 @@ speeds appear twice.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.linalg as sla
 
 from .discretisation import Discretisation, Method, as_model, check_speed
+from .modal import (
+    classify_stability,
+    normalise_modes,
+    orbit_direction,
+    select_modes,
+    shear_energy_ratio,
+)
 from .params import BeamTipBody
 
-__all__ = ["critical_speeds"]
+__all__ = ["Modes", "critical_speeds", "modes"]
+
+
+@dataclass(frozen=True, eq=False)
+class Modes:
+    """Vibration modes at one spin speed (Sec. 2.3.2); build with :func:`modes`.
+
+    All quantities are nondimensional (Eq. 2.10).  Mode ``k`` is column
+    ``k`` of the shape arrays; modes are sorted by frequency and there is one
+    per conjugate eigenvalue pair (``ndof`` in all, see
+    :func:`gyrorotor.modal.select_modes`).
+
+    Attributes
+    ----------
+    speed : float
+        Spin speed W.
+    eigenvalues : ndarray, shape (2 ndof,)
+        All first-order eigenvalues, sorted by imaginary then real part.
+    stability : ndarray of str, shape (2 ndof,)
+        "stable", "divergence" or "flutter" for each of ``eigenvalues``
+        (:func:`gyrorotor.modal.classify_stability` with ``rtol``).
+    mode_eigenvalues : ndarray, shape (ndof,)
+        The eigenvalue ``lambda_k`` of each mode (``Im >= 0``).
+    frequencies : ndarray, shape (ndof,)
+        ``Im(lambda_k)``, ascending (0 for divergence modes).
+    q : ndarray, shape (ndof, ndof)
+        Generalised eigenvectors (columns), normalised like the shapes.
+    x : ndarray
+        Stations of the shapes.
+    u1, u2, theta1, theta2 : ndarray, shape (len(x), ndof)
+        Complex mode shapes; max |u1| = 0.5 with u1 real at its maximum
+        (u2 instead for modes without u1, see
+        :func:`gyrorotor.modal.normalise_modes`).
+    eps13, eps23 : ndarray, shape (len(x), ndof)
+        Shear strains ``u1' - theta2`` and ``u2' + theta1`` (Fig. 2.3e,f).
+    u1c, u2c, Theta1, Theta2 : ndarray, shape (ndof,)
+        Tip-body quantities of each mode (Eq. 2.2).
+    orbit : ndarray of str, shape (len(x), ndof)
+        "forward", "backward" or "planar" at each station
+        (:func:`gyrorotor.modal.orbit_direction`; "planar" for real eigenvalues).
+    chi : ndarray, shape (ndof,)
+        Shear strain energy ratio, Eq. 2.25.
+    rtol : float
+        Relative tolerance used for stability and orbits.
+    method : str
+        Discretisation method.
+    """
+
+    speed: float
+    eigenvalues: np.ndarray
+    stability: np.ndarray
+    mode_eigenvalues: np.ndarray
+    frequencies: np.ndarray
+    q: np.ndarray
+    x: np.ndarray
+    u1: np.ndarray
+    u2: np.ndarray
+    theta1: np.ndarray
+    theta2: np.ndarray
+    eps13: np.ndarray
+    eps23: np.ndarray
+    u1c: np.ndarray
+    u2c: np.ndarray
+    Theta1: np.ndarray
+    Theta2: np.ndarray
+    orbit: np.ndarray
+    chi: np.ndarray
+    rtol: float
+    method: str
+
+    @property
+    def mode_stability(self) -> np.ndarray:
+        """Stability class of each mode's eigenvalue."""
+        return classify_stability(self.mode_eigenvalues, self.rtol)
+
+    @property
+    def stable(self) -> bool:
+        """True when every eigenvalue is on the imaginary axis (to ``rtol``)."""
+        return bool(np.all(self.stability == "stable"))
+
+    @property
+    def direction(self) -> np.ndarray:
+        """Predominant orbit of each mode: the label of most moving stations."""
+        out = []
+        for col in self.orbit.T:
+            f, b = np.count_nonzero(col == "forward"), np.count_nonzero(col == "backward")
+            out.append("planar" if f == b == 0 else "forward" if f >= b else "backward")
+        return np.array(out)
+
+    def plot(self, modes: tuple[int, ...] = (0, 1), ax: np.ndarray | None = None) -> np.ndarray:
+        """Mode shapes in the style of Fig. 2.3; see :func:`gyrorotor.plotting.modes_plot`."""
+        from .plotting import modes_plot
+
+        return modes_plot(self, modes=modes, ax=ax)
+
+
+def modes(
+    system: BeamTipBody | Discretisation,
+    speed: float,
+    n: int = 25,
+    method: Method = "galerkin",
+    elements: int = 60,
+    grid: np.ndarray | None = None,
+    rtol: float = 1e-6,
+) -> Modes:
+    """Eigenvalues and complex mode shapes at spin speed ``speed`` (Sec. 2.3.2).
+
+    Parameters
+    ----------
+    system : BeamTipBody or Discretisation
+        Parameters (discretised with ``method``) or a ready model.
+    speed : float
+        Nondimensional spin speed W (rad/s divided by ``scales.frequency``).
+    n : int
+        Galerkin basis functions per field (``method="galerkin"``).
+    method : {"galerkin", "fem"}
+        Discretisation used when ``system`` is a BeamTipBody.
+    elements : int
+        Finite elements (``method="fem"``).
+    grid : array_like, optional
+        Stations x in [0, 1] for the shapes (default 101 equidistant).
+    rtol : float
+        Relative tolerance for stability classes and planar orbits.
+
+    Returns
+    -------
+    Modes
+
+    Examples
+    --------
+    >>> from gyrorotor.modes import modes
+    >>> from gyrorotor.params import SYMMETRIC
+    >>> m = modes(SYMMETRIC, 1.5)
+    >>> m.frequencies[:2].round(3)  # Sec. 2.3.2: j0.358, j3.337
+    array([0.358, 3.337])
+    >>> m.direction[:2].tolist()
+    ['forward', 'backward']
+    """
+    W = check_speed(speed)
+    model = as_model(system, method=method, n=n, elements=elements)
+    x = np.linspace(0.0, 1.0, 101) if grid is None else np.asarray(grid, dtype=float)
+    if x.ndim != 1 or x.size < 1:
+        raise ValueError(f"grid must be a non-empty 1-D array of stations, got shape {x.shape}")
+    if not np.all(np.isfinite(x)) or x.min() < 0 or x.max() > 1:
+        raise ValueError("grid is invalid: stations must be finite and in [0, 1]")
+    lam, vec = model.eig(W)
+    stability = classify_stability(lam, rtol)
+    order = np.lexsort((lam.real, lam.imag))
+    idx = select_modes(lam)
+    ndof = model.ndof
+    q = normalise_modes(model, vec[:ndof, idx], x)
+    lam_k = lam[idx]
+    shapes = {f: model.field_rows(f, x) @ q for f in ("u1", "u2", "theta1", "theta2")}
+    eps13 = model.field_rows("u1", x, 1) @ q - shapes["theta2"]
+    eps23 = model.field_rows("u2", x, 1) @ q + shapes["theta1"]
+    orbit = orbit_direction(shapes["u1"], shapes["u2"], rtol)
+    orbit[:, lam_k.imag == 0] = "planar"
+    return Modes(
+        speed=W,
+        eigenvalues=lam[order],
+        stability=stability[order],
+        mode_eigenvalues=lam_k,
+        frequencies=lam_k.imag.copy(),
+        q=q,
+        x=x.copy(),
+        **shapes,
+        eps13=eps13,
+        eps23=eps23,
+        **{t: model.tip_rows(t) @ q for t in ("u1c", "u2c", "Theta1", "Theta2")},
+        orbit=orbit,
+        chi=shear_energy_ratio(model, q),
+        rtol=float(rtol),
+        method=model.method,
+    )
 
 
 def critical_speeds(
