@@ -8,6 +8,7 @@ Import from the package: ``import gyrorotor as g``.
 from .discretisation import Discretisation, as_model, discretise
 from .params import ASYMMETRIC, SYMMETRIC, BeamTipBody, PhysicalityWarning, Scales
 
+# isort: split
 # --- gyrorotor core (issue 2): Galerkin model, modes, critical speeds ---
 from .galerkin import GalerkinModel, galerkin
 from .modal import (
@@ -21,7 +22,18 @@ from .modal import (
 from .modes import Modes, critical_speeds, modes
 from .plotting import modes_plot
 
-_CORE = [
+# --- end gyrorotor core ---
+
+__all__ = [
+    "ASYMMETRIC",
+    "SYMMETRIC",
+    "BeamTipBody",
+    "Discretisation",
+    "PhysicalityWarning",
+    "Scales",
+    "as_model",
+    "discretise",
+    # gyrorotor core (issue 2)
     "GalerkinModel",
     "Modes",
     "classify_stability",
@@ -34,17 +46,4 @@ _CORE = [
     "orbit_ratio",
     "select_modes",
     "shear_energy_ratio",
-]
-# --- end gyrorotor core ---
-
-__all__ = [
-    "ASYMMETRIC",
-    "SYMMETRIC",
-    "BeamTipBody",
-    "Discretisation",
-    "PhysicalityWarning",
-    "Scales",
-    "as_model",
-    "discretise",
-    *_CORE,
 ]
