@@ -11,6 +11,16 @@ from .params import ASYMMETRIC, SYMMETRIC, BeamTipBody, PhysicalityWarning, Scal
 # isort: split
 # --- gyrorotor core (issue 2): Galerkin model, modes, critical speeds ---
 from .galerkin import GalerkinModel, galerkin
+from .geometry import (
+    Circle,
+    CircularTube,
+    Cylinder,
+    Material,
+    Prism,
+    Rectangle,
+    RectangularTube,
+    from_geometry,
+)
 from .modal import (
     classify_stability,
     normalise_modes,
@@ -34,6 +44,14 @@ __all__ = [
     "as_model",
     "discretise",
     # gyrorotor core (issue 2)
+    "Circle",
+    "CircularTube",
+    "Cylinder",
+    "Material",
+    "Prism",
+    "Rectangle",
+    "RectangularTube",
+    "from_geometry",
     "GalerkinModel",
     "Modes",
     "classify_stability",

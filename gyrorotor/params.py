@@ -28,6 +28,10 @@ import math
 import numbers
 import warnings
 from dataclasses import dataclass, field, fields
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .geometry import Material, Section, TipBody
 
 __all__ = [
     "ASYMMETRIC",
@@ -169,6 +173,37 @@ class BeamTipBody:
                     PhysicalityWarning,
                     stacklevel=3,
                 )
+
+    @classmethod
+    def from_geometry(
+        cls,
+        section: Section,
+        length: float,
+        material: Material,
+        body: TipBody | None = None,
+        offset: float | None = None,
+        shear_factors: tuple[float, float] | None = None,
+    ) -> BeamTipBody:
+        """Parameters and SI :class:`Scales` from physical data (Table 2.1).
+
+        See :func:`gyrorotor.geometry.from_geometry` for the parameters: a
+        cross-section (``RectangularTube``, ``Rectangle``, ``CircularTube``,
+        ``Circle``), the beam length in m, a ``Material``, an optional tip
+        body (``Prism``, ``Cylinder``), the mass-centre offset in m (half the
+        body length by default) and optional shear factors (Cowper's by
+        default).
+
+        Examples
+        --------
+        >>> from gyrorotor.geometry import CircularTube, Material
+        >>> p = BeamTipBody.from_geometry(CircularTube(12e-3, 6e-3), 0.08,
+        ...                               Material(68.9e9, 26e9, 2710.0))
+        >>> round(p.k13, 4)
+        0.6224
+        """
+        from .geometry import from_geometry
+
+        return from_geometry(section, length, material, body, offset, shear_factors)
 
     @property
     def symmetric(self) -> bool:
