@@ -15,10 +15,13 @@ Every analysis (modes, critical speeds, sweeps, state-space export) takes a
 
 from __future__ import annotations
 
+import contextlib
 import math
 import numbers
+import threading
 from abc import ABC, abstractmethod
-from functools import cached_property
+from collections.abc import Iterator
+from functools import cache, cached_property
 from typing import Literal
 
 import numpy as np
@@ -34,6 +37,7 @@ __all__ = [
     "Method",
     "TipQuantity",
     "as_model",
+    "blas_single_thread",
     "check_count",
     "check_speed",
     "discretise",
@@ -63,6 +67,47 @@ def check_count(name: str, value: object, minimum: int = 1) -> int:
     if value < minimum:
         raise ValueError(f"{name}={value!r} is invalid: must be >= {minimum}")
     return int(value)
+
+
+@cache
+def _controller() -> object | None:
+    try:
+        from threadpoolctl import ThreadpoolController
+    except ImportError:  # optional: without it BLAS threading is left alone
+        return None
+    return ThreadpoolController()
+
+
+@contextlib.contextmanager
+def blas_single_thread(force: bool = False) -> Iterator[None]:
+    """Limit BLAS/LAPACK to one thread inside the block (needs threadpoolctl).
+
+    The eigenproblems here are small (state size 2 ndof <= a few hundred);
+    on a machine with few, shared cores a multi-threaded BLAS makes them
+    several times slower (``benchmarks/bench_modes.py``).  The methods of
+    :class:`Discretisation` use this block by default.  The BLAS thread
+    count is process-global, so by default the limit is only applied while
+    the calling thread is the only Python thread (changing it while another
+    thread runs BLAS is unsafe); a sweep that runs in worker threads should
+    limit once, around the whole pool, with ``force=True``.
+
+    Parameters
+    ----------
+    force : bool
+        Apply the limit even when other Python threads are alive.
+
+    Examples
+    --------
+    >>> from gyrorotor.discretisation import blas_single_thread
+    >>> with blas_single_thread():
+    ...     pass
+    """
+    ctl = _controller()
+    if ctl is None or not (force or threading.active_count() == 1):
+        yield
+        return
+    with ctl.limit(limits=1, user_api="blas"):
+        yield
 
 
 class Discretisation(ABC):
@@ -140,6 +185,16 @@ class Discretisation(ABC):
         solve = lambda B: sla.cho_solve(factor, B)  # noqa: E731
         return solve(self.K), solve(self.C), solve(self.G)
 
+    @cached_property
+    def _template(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        # state matrix at W = 0 and the blocks that change with W
+        mk, mc, mg = self._minv
+        n = self.ndof
+        A = np.zeros((2 * n, 2 * n))
+        A[:n, n:] = np.eye(n)
+        A[n:, :n] = -mk
+        return A, -mk, mc, -mg
+
     def stiffness(self, speed: float) -> np.ndarray:
         """Effective stiffness ``K - W^2 C`` at spin speed ``W``."""
         W = check_speed(speed)
@@ -148,21 +203,30 @@ class Discretisation(ABC):
     def state_matrix(self, speed: float) -> np.ndarray:
         """First-order matrix ``A`` for the state ``[q, q']`` (undamped)."""
         W = check_speed(speed)
-        mk, mc, mg = self._minv
+        template, neg_mk, mc, neg_mg = self._template
         n = self.ndof
-        A = np.zeros((2 * n, 2 * n))
-        A[:n, n:] = np.eye(n)
-        A[n:, :n] = -(mk - W * W * mc)
-        A[n:, n:] = -W * mg
+        A = template.copy()
+        if W != 0:
+            lower = A[n:, :n]
+            np.multiply(mc, W * W, out=lower)
+            lower += neg_mk
+            np.multiply(neg_mg, W, out=A[n:, n:])
         return A
 
     def eigenvalues(self, speed: float) -> np.ndarray:
-        """Eigenvalues of the first-order system at spin speed ``W``."""
-        return sla.eigvals(self.state_matrix(speed), overwrite_a=True, check_finite=False)
+        """Eigenvalues of the first-order system at spin speed ``W``.
+
+        BLAS runs single-threaded here (see :func:`blas_single_thread`).
+        """
+        A = self.state_matrix(speed)
+        with blas_single_thread():
+            return sla.eigvals(A, overwrite_a=True, check_finite=False)
 
     def eig(self, speed: float) -> tuple[np.ndarray, np.ndarray]:
         """Eigenvalues and right eigenvectors (columns, state ``[q, q']``) at ``W``."""
-        return sla.eig(self.state_matrix(speed), overwrite_a=True, check_finite=False)
+        A = self.state_matrix(speed)
+        with blas_single_thread():
+            return sla.eig(A, overwrite_a=True, check_finite=False)
 
 
 def discretise(

@@ -42,7 +42,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from .basis import basis, gauss
-from .discretisation import FIELDS, Discretisation, Field, check_count
+from .discretisation import FIELDS, Discretisation, Field, blas_single_thread, check_count
 from .params import BeamTipBody
 
 __all__ = ["GalerkinModel", "galerkin"]
@@ -88,7 +88,8 @@ class GalerkinModel(Discretisation):
         }
         self._ndof = len(dofs)
         self.params = params  # tip_rows needs d during assembly
-        M, G, K, C, K_shear = self._assemble(params)
+        with blas_single_thread():
+            M, G, K, C, K_shear = self._assemble(params)
         super().__init__(params, M, G, K, C, K_shear, dofs)
 
     def field_rows(self, field: Field, x: float | np.ndarray, derivative: int = 0) -> np.ndarray:

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from .discretisation import Discretisation, Method, as_model, check_speed
+from .discretisation import Discretisation, Method, as_model, blas_single_thread, check_speed
 from .modal import (
     classify_stability,
     normalise_modes,
@@ -174,18 +174,21 @@ def modes(
         raise ValueError(f"grid must be a non-empty 1-D array of stations, got shape {x.shape}")
     if not np.all(np.isfinite(x)) or x.min() < 0 or x.max() > 1:
         raise ValueError("grid is invalid: stations must be finite and in [0, 1]")
-    lam, vec = model.eig(W)
-    stability = classify_stability(lam, rtol)
-    order = np.lexsort((lam.real, lam.imag))
-    idx = select_modes(lam)
-    ndof = model.ndof
-    q = normalise_modes(model, vec[:ndof, idx], x)
-    lam_k = lam[idx]
-    shapes = {f: model.field_rows(f, x) @ q for f in ("u1", "u2", "theta1", "theta2")}
-    eps13 = model.field_rows("u1", x, 1) @ q - shapes["theta2"]
-    eps23 = model.field_rows("u2", x, 1) @ q + shapes["theta1"]
-    orbit = orbit_direction(shapes["u1"], shapes["u2"], rtol)
-    orbit[:, lam_k.imag == 0] = "planar"
+    with blas_single_thread():
+        lam, vec = model.eig(W)
+        stability = classify_stability(lam, rtol)
+        order = np.lexsort((lam.real, lam.imag))
+        idx = select_modes(lam)
+        ndof = model.ndof
+        q = normalise_modes(model, vec[:ndof, idx], x)
+        lam_k = lam[idx]
+        shapes = {f: model.field_rows(f, x) @ q for f in ("u1", "u2", "theta1", "theta2")}
+        eps13 = model.field_rows("u1", x, 1) @ q - shapes["theta2"]
+        eps23 = model.field_rows("u2", x, 1) @ q + shapes["theta1"]
+        orbit = orbit_direction(shapes["u1"], shapes["u2"], rtol)
+        orbit[:, lam_k.imag == 0] = "planar"
+        tip = {t: model.tip_rows(t) @ q for t in ("u1c", "u2c", "Theta1", "Theta2")}
+        chi = shear_energy_ratio(model, q)
     return Modes(
         speed=W,
         eigenvalues=lam[order],
@@ -197,9 +200,9 @@ def modes(
         **shapes,
         eps13=eps13,
         eps23=eps23,
-        **{t: model.tip_rows(t) @ q for t in ("u1c", "u2c", "Theta1", "Theta2")},
+        **tip,
         orbit=orbit,
-        chi=shear_energy_ratio(model, q),
+        chi=chi,
         rtol=float(rtol),
         method=model.method,
     )
@@ -248,7 +251,8 @@ def critical_speeds(
     if limit is not None and limit < 0:
         raise ValueError(f"max_speed={max_speed!r} is invalid: must be >= 0")
     model = as_model(system, method=method, n=n, elements=elements)
-    sigma = sla.eigh(model.C, model.K, eigvals_only=True, check_finite=False)
+    with blas_single_thread():
+        sigma = sla.eigh(model.C, model.K, eigvals_only=True, check_finite=False)
     # sigma -> 0 means W -> inf; drop values that round-off cannot resolve
     scale = np.max(np.abs(sigma)) if sigma.size else 0.0
     positive = sigma[sigma > 1e-13 * scale]

@@ -164,3 +164,26 @@ def test_bad_input_rows_and_params(models):
     with pytest.raises(ValueError, match=r"counts=.*kappa = inf"):
         galerkin(replace(SYMMETRIC, kappa=math.inf), counts=(5, 5, 5, 5))
     assert isinstance(m, GalerkinModel) and m.method == "galerkin"
+
+
+@pytest.mark.parametrize("speed", [0.0, 2.5])
+def test_state_matrix_and_eig(models, speed):
+    m = models["asym"]
+    n = m.ndof
+    A = m.state_matrix(speed)
+    Minv = np.linalg.inv(m.M)
+    np.testing.assert_allclose(A[n:, :n], -Minv @ m.stiffness(speed), rtol=1e-9, atol=1e-6)
+    np.testing.assert_allclose(A[n:, n:], -speed * Minv @ m.G, atol=1e-9)
+    np.testing.assert_array_equal(A[:n, n:], np.eye(n))
+    lam, vec = m.eig(speed)
+    np.testing.assert_allclose(A @ vec, vec * lam, atol=1e-7 * np.abs(lam).max())
+    assert m.state_matrix(speed) is not m.state_matrix(speed)  # fresh copies
+
+
+def test_blas_single_thread_limits_blas():
+    threadpoolctl = pytest.importorskip("threadpoolctl")
+    from gyrorotor.discretisation import blas_single_thread
+
+    with blas_single_thread(force=True):
+        info = threadpoolctl.threadpool_info()
+        assert all(i["num_threads"] == 1 for i in info if i["user_api"] == "blas")
