@@ -38,8 +38,9 @@ def test_square_system_table_2_1(square):
     assert square.eta == pytest.approx(0.5065, abs=5e-5)
     # issue 2 quotes nu11 = 0.0025888, nu33 = 0.0038578 (Sec. 2.3 prints 0.00258875,
     # 0.00385782).  The homogeneous 10 x 17.1 x 17.1 mm prism gives 0.0025881 and
-    # 0.0038569: both 2.4e-4 lower, a common factor that no size or density change
-    # can produce without also changing eta = 0.5065, so the test allows 3e-4.
+    # 0.0038572 (2.6e-4 and 1.7e-4 lower) while kappa, mu, eta match to the printed
+    # digits; the printed inertias are not reproducible from Table 2.1 to 5 digits,
+    # so the test allows 3e-4 and checks the prism formulas exactly below.
     assert square.nu11 == pytest.approx(0.0025888, rel=3e-4)
     assert square.nu22 == square.nu11
     assert square.nu33 == pytest.approx(0.0038578, rel=3e-4)
