@@ -118,11 +118,23 @@ class Modes:
             out.append("planar" if f == b == 0 else "forward" if f >= b else "backward")
         return np.array(out)
 
-    def plot(self, modes: tuple[int, ...] = (0, 1), ax: np.ndarray | None = None) -> np.ndarray:
-        """Mode shapes in the style of Fig. 2.3; see :func:`gyrorotor.plotting.modes_plot`."""
+    def plot(self, ax: np.ndarray | None = None, modes: tuple[int, ...] = (0, 1)) -> np.ndarray:
+        """Mode shapes in the style of Fig. 2.3; see :func:`gyrorotor.plotting.modes_plot`.
+
+        Parameters
+        ----------
+        ax : ndarray of Axes, shape (3, len(modes)), optional
+            Axes to draw on; a new figure when omitted.
+        modes : tuple of int
+            Mode indices (0 = lowest frequency).
+
+        Returns
+        -------
+        ndarray of Axes
+        """
         from .plotting import modes_plot
 
-        return modes_plot(self, modes=modes, ax=ax)
+        return modes_plot(self, ax=ax, modes=modes)
 
 
 def modes(

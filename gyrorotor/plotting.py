@@ -32,7 +32,7 @@ _LABEL = {
 
 
 def modes_plot(
-    result: Modes, modes: tuple[int, ...] = (0, 1), ax: np.ndarray | None = None
+    result: Modes, ax: np.ndarray | None = None, modes: tuple[int, ...] = (0, 1)
 ) -> np.ndarray:
     """Complex mode shapes as in Fig. 2.3: one column per mode.
 
@@ -45,10 +45,10 @@ def modes_plot(
     ----------
     result : Modes
         Result of :func:`gyrorotor.modes.modes`.
-    modes : tuple of int
-        Mode indices (0 = lowest frequency) to draw.
     ax : ndarray of Axes, shape (3, len(modes)), optional
         Axes to draw on; a new figure when omitted.
+    modes : tuple of int
+        Mode indices (0 = lowest frequency) to draw.
 
     Returns
     -------

@@ -134,6 +134,13 @@ def test_divergence_and_flutter_are_classified(sym_models):
     assert np.count_nonzero(f.mode_stability == "flutter") == 2
 
 
+@pytest.mark.parametrize("speed, flutter", [(55.5, 0), (55.65, 4), (56.65, 4), (56.8, 0)])
+def test_asymmetric_flutter_region_f7(sym_models, speed, flutter):
+    # Fig. 2.2(a) / ERRATA: flutter region F7 from W = 55.6 to 56.7
+    stability = classify_stability(sym_models[1].eigenvalues(speed))
+    assert np.count_nonzero(stability == "flutter") == flutter
+
+
 def test_no_spurious_instability_symmetric(sym_models):
     # Sec. 2.3.1: purely imaginary eigenvalues away from the critical speeds, 0..80
     model = sym_models[0]
@@ -185,6 +192,8 @@ def test_plot(sym15):
     assert "forward" in ax[0, 0].get_title() and "j0.3584" in ax[0, 0].get_title()
     with pytest.raises(ValueError, match="mode index"):
         sym15.plot(modes=(500,))
+    fig, axes = matplotlib.pyplot.subplots(3, 1)
+    assert sym15.plot(ax=axes, modes=(3,))[0, 0] is axes[0]
     matplotlib.pyplot.close("all")
 
 
