@@ -1,6 +1,7 @@
 """Physical data of the beam and tip body, and Eq. 2.10 from them.
 
-Cross-sections (sizes along E1 and E2, in m), a material, and tip bodies.
+Cross-sections (:mod:`gyrorotor.sections`, sizes along E1 and E2 in m), a
+material, and tip bodies.
 :func:`from_geometry` (also ``BeamTipBody.from_geometry``) turns them into the
 nondimensional parameters of Eq. 2.10 with the SI :class:`~gyrorotor.params.Scales`.
 
@@ -16,9 +17,19 @@ from __future__ import annotations
 
 import math
 import numbers
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 from .params import BeamTipBody, Scales
+from .sections import (
+    Circle,
+    CircularTube,
+    Rectangle,
+    RectangularTube,
+    Section,
+    check_positive,
+    cowper_box,
+    cowper_hollow_circle,
+)
 
 __all__ = [
     "Circle",
@@ -34,84 +45,6 @@ __all__ = [
     "cowper_hollow_circle",
     "from_geometry",
 ]
-
-
-def _positive(obj: object, allow_zero: tuple[str, ...] = ()) -> None:
-    cls = type(obj).__name__
-    for f in fields(obj):
-        value = getattr(obj, f.name)
-        if value is None:
-            continue
-        if isinstance(value, bool) or not isinstance(value, numbers.Real):
-            raise TypeError(f"{cls}.{f.name} must be a real number, got {value!r}")
-        if not math.isfinite(value):
-            raise ValueError(f"{cls}.{f.name}={value!r} is invalid: must be finite")
-        if value < 0 or (value == 0 and f.name not in allow_zero):
-            rule = ">= 0" if f.name in allow_zero else "> 0"
-            raise ValueError(f"{cls}.{f.name}={value!r} is invalid: must be {rule}")
-
-
-def cowper_box(depth: float, width: float, web: float, flange: float, poisson: float) -> float:
-    """Cowper's shear factor of a thin-walled box section.
-
-    Parameters
-    ----------
-    depth, width : float
-        Midline dimensions parallel (h) and normal (b) to the shear force, in m.
-    web, flange : float
-        Thickness t of the two walls parallel to the force, and t1 of the two
-        walls normal to it, in m.
-    poisson : float
-        Poisson's ratio.
-
-    Returns
-    -------
-    float
-        ``10 (1+nu)(1+3m)^2 / [12+72m+150m^2+90m^3 + nu(11+66m+135m^2+90m^3)
-        + 10 n^2 ((3+nu) m + 3 m^2)]`` with ``m = b t1 / (h t)``, ``n = b / h``.
-
-    Examples
-    --------
-    >>> round(cowper_box(1.0, 1.0, 0.1, 0.1, 0.3), 4)  # 160 (1.3) / (384 + 93.6)
-    0.4355
-    """
-    m = width * flange / (depth * web)
-    n = width / depth
-    num = 10 * (1 + poisson) * (1 + 3 * m) ** 2
-    den = (
-        12 + 72 * m + 150 * m**2 + 90 * m**3
-        + poisson * (11 + 66 * m + 135 * m**2 + 90 * m**3)
-        + 10 * n**2 * ((3 + poisson) * m + 3 * m**2)
-    )
-    return num / den
-
-
-def cowper_hollow_circle(ratio: float, poisson: float) -> float:
-    """Cowper's shear factor of a hollow circle with radius ratio ``b/a``.
-
-    ``6 (1+nu)(1+m^2)^2 / [(7+6nu)(1+m^2)^2 + (20+12nu) m^2]``; ``m = 0`` is the
-    solid circle ``6 (1+nu) / (7+6nu)``.
-
-    Parameters
-    ----------
-    ratio : float
-        Inner over outer radius, in [0, 1).
-    poisson : float
-        Poisson's ratio.
-
-    Returns
-    -------
-    float
-
-    Examples
-    --------
-    >>> round(cowper_hollow_circle(0.5, 0.325), 4)  # 12 mm / 6 mm tube
-    0.6224
-    """
-    m2 = ratio * ratio
-    return 6 * (1 + poisson) * (1 + m2) ** 2 / (
-        (7 + 6 * poisson) * (1 + m2) ** 2 + (20 + 12 * poisson) * m2
-    )
 
 
 @dataclass(frozen=True)
@@ -142,7 +75,7 @@ class Material:
     poisson: float | None = None
 
     def __post_init__(self) -> None:
-        _positive(self, allow_zero=("poisson",))
+        check_positive(self, allow_zero=("poisson",))
         if self.poisson is None:
             nu = self.E / (2 * self.G) - 1
             if not -1 < nu <= 0.5:
@@ -157,169 +90,6 @@ class Material:
     def nu(self) -> float:
         """Poisson's ratio used for the shear factors."""
         return self.E / (2 * self.G) - 1 if self.poisson is None else float(self.poisson)
-
-
-@dataclass(frozen=True)
-class RectangularTube:
-    """Rectangular tube; outer and inner sizes along E1 and E2 in m.
-
-    Examples
-    --------
-    >>> t = RectangularTube(10e-3, 12.5e-3, 6e-3, 8.5e-3)  # asymmetric system
-    >>> round(t.I22 / t.I11, 3)
-    1.486
-    """
-
-    outer1: float
-    outer2: float
-    inner1: float
-    inner2: float
-
-    def __post_init__(self) -> None:
-        _positive(self)
-        for i in ("1", "2"):
-            if not getattr(self, "inner" + i) < getattr(self, "outer" + i):
-                raise ValueError(
-                    f"RectangularTube.inner{i}={getattr(self, 'inner' + i)!r} is invalid: "
-                    f"must be < outer{i}={getattr(self, 'outer' + i)!r}"
-                )
-
-    @property
-    def area(self) -> float:
-        """Area in m^2."""
-        return self.outer1 * self.outer2 - self.inner1 * self.inner2
-
-    @property
-    def I11(self) -> float:
-        """``int X1^2 dA`` in m^4."""
-        return (self.outer2 * self.outer1**3 - self.inner2 * self.inner1**3) / 12
-
-    @property
-    def I22(self) -> float:
-        """``int X2^2 dA`` in m^4."""
-        return (self.outer1 * self.outer2**3 - self.inner1 * self.inner2**3) / 12
-
-    def shear_factors(self, poisson: float) -> tuple[float, float]:
-        """Cowper's thin-walled box factors ``(k13, k23)`` (midline dimensions)."""
-        h1, h2 = (self.outer1 + self.inner1) / 2, (self.outer2 + self.inner2) / 2
-        t1, t2 = (self.outer1 - self.inner1) / 2, (self.outer2 - self.inner2) / 2
-        # shear along E1: webs are the walls at +-X2 (thickness t2), flanges at +-X1
-        return cowper_box(h1, h2, t2, t1, poisson), cowper_box(h2, h1, t1, t2, poisson)
-
-
-@dataclass(frozen=True)
-class Rectangle:
-    """Solid rectangle; sizes along E1 and E2 in m.
-
-    Examples
-    --------
-    >>> round(Rectangle(0.01, 0.02).shear_factors(0.3)[0], 4)  # 10(1+nu)/(12+11nu)
-    0.8497
-    """
-
-    size1: float
-    size2: float
-
-    def __post_init__(self) -> None:
-        _positive(self)
-
-    @property
-    def area(self) -> float:
-        """Area in m^2."""
-        return self.size1 * self.size2
-
-    @property
-    def I11(self) -> float:
-        """``int X1^2 dA`` in m^4."""
-        return self.size2 * self.size1**3 / 12
-
-    @property
-    def I22(self) -> float:
-        """``int X2^2 dA`` in m^4."""
-        return self.size1 * self.size2**3 / 12
-
-    def shear_factors(self, poisson: float) -> tuple[float, float]:
-        """Cowper's rectangle factor ``10 (1+nu) / (12 + 11 nu)`` for both directions."""
-        k = 10 * (1 + poisson) / (12 + 11 * poisson)
-        return k, k
-
-
-@dataclass(frozen=True)
-class CircularTube:
-    """Circular tube; outer and inner diameters in m.
-
-    Examples
-    --------
-    >>> round(CircularTube(12e-3, 6e-3).shear_factors(0.325)[0], 4)
-    0.6224
-    """
-
-    outer_diameter: float
-    inner_diameter: float
-
-    def __post_init__(self) -> None:
-        _positive(self)
-        if not self.inner_diameter < self.outer_diameter:
-            raise ValueError(
-                f"CircularTube.inner_diameter={self.inner_diameter!r} is invalid: "
-                f"must be < outer_diameter={self.outer_diameter!r}"
-            )
-
-    @property
-    def area(self) -> float:
-        """Area in m^2."""
-        return math.pi / 4 * (self.outer_diameter**2 - self.inner_diameter**2)
-
-    @property
-    def I11(self) -> float:
-        """``int X1^2 dA`` in m^4."""
-        return math.pi / 64 * (self.outer_diameter**4 - self.inner_diameter**4)
-
-    @property
-    def I22(self) -> float:
-        """``int X2^2 dA`` in m^4 (= I11)."""
-        return self.I11
-
-    def shear_factors(self, poisson: float) -> tuple[float, float]:
-        """Cowper's hollow-circle factor for both directions."""
-        k = cowper_hollow_circle(self.inner_diameter / self.outer_diameter, poisson)
-        return k, k
-
-
-@dataclass(frozen=True)
-class Circle:
-    """Solid circle; diameter in m.
-
-    Examples
-    --------
-    >>> round(Circle(0.01).shear_factors(0.3)[0], 4)  # 6(1+nu)/(7+6nu)
-    0.8864
-    """
-
-    diameter: float
-
-    def __post_init__(self) -> None:
-        _positive(self)
-
-    @property
-    def area(self) -> float:
-        """Area in m^2."""
-        return math.pi / 4 * self.diameter**2
-
-    @property
-    def I11(self) -> float:
-        """``int X1^2 dA`` in m^4."""
-        return math.pi / 64 * self.diameter**4
-
-    @property
-    def I22(self) -> float:
-        """``int X2^2 dA`` in m^4 (= I11)."""
-        return self.I11
-
-    def shear_factors(self, poisson: float) -> tuple[float, float]:
-        """Cowper's solid-circle factor for both directions."""
-        k = cowper_hollow_circle(0.0, poisson)
-        return k, k
 
 
 @dataclass(frozen=True)
@@ -348,7 +118,7 @@ class Prism:
     density: float
 
     def __post_init__(self) -> None:
-        _positive(self)
+        check_positive(self)
 
     @property
     def mass(self) -> float:
@@ -387,7 +157,7 @@ class Cylinder:
     density: float
 
     def __post_init__(self) -> None:
-        _positive(self)
+        check_positive(self)
 
     @property
     def mass(self) -> float:
@@ -402,7 +172,6 @@ class Cylinder:
         return j, j, m * r * r / 2
 
 
-Section = RectangularTube | Rectangle | CircularTube | Circle
 TipBody = Prism | Cylinder
 
 

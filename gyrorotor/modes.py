@@ -27,7 +27,7 @@ from .modal import (
     select_modes,
     shear_energy_ratio,
 )
-from .params import BeamTipBody
+from .params import BeamTipBody, Scales
 
 __all__ = ["Modes", "critical_speeds", "modes"]
 
@@ -75,6 +75,13 @@ class Modes:
         Relative tolerance used for stability and orbits.
     method : str
         Discretisation method.
+    scales : Scales or None
+        SI scales of the parameters (set by ``BeamTipBody.from_geometry``).
+
+    Notes
+    -----
+    Degenerate modes (the symmetric system at W = 0) are any combination of
+    the two bending planes, so their orbit labels are arbitrary there.
     """
 
     speed: float
@@ -98,6 +105,25 @@ class Modes:
     chi: np.ndarray
     rtol: float
     method: str
+    scales: Scales | None = None
+
+    def _scales(self) -> Scales:
+        if self.scales is None:
+            raise ValueError(
+                "these parameters have no SI scales; build them with BeamTipBody.from_geometry "
+                "or pass scales=Scales(...)"
+            )
+        return self.scales
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        """Natural frequencies in Hz (needs ``scales``)."""
+        return self.frequencies * self._scales().frequency / (2 * np.pi)
+
+    @property
+    def speed_rpm(self) -> float:
+        """Spin speed in rpm (needs ``scales``)."""
+        return self.speed * self._scales().frequency * 60 / (2 * np.pi)
 
     @property
     def mode_stability(self) -> np.ndarray:
@@ -217,6 +243,7 @@ def modes(
         chi=chi,
         rtol=float(rtol),
         method=model.method,
+        scales=model.params.scales,
     )
 
 

@@ -11,7 +11,7 @@ from gyrorotor.discretisation import blas_single_thread
 # importlib: the package attribute ``gyrorotor.modes`` is the function, not the module
 MODULES = [
     importlib.import_module(f"gyrorotor.{name}")
-    for name in ("basis", "galerkin", "geometry", "modal", "modes", "plotting")
+    for name in ("basis", "galerkin", "geometry", "sections", "modal", "modes", "plotting")
 ]
 FUNCTIONS = [
     (m.__name__, name, obj)

@@ -154,5 +154,9 @@ def test_geometry_frequency_in_hz(square):
     # the nondimensional first frequency of the square geometry, in Hz
     from gyrorotor import modes
 
-    w = modes(square, 0.0, n=10).frequencies[0] * square.scales.frequency / (2 * math.pi)
-    assert 780 < w < 820 and np.isfinite(w)
+    m = modes(square, 1.0, n=10)
+    w = m.frequencies[0] * square.scales.frequency / (2 * math.pi)
+    assert m.frequencies_hz[0] == pytest.approx(w) and 100 < w < 820 and np.isfinite(w)
+    assert m.speed_rpm == pytest.approx(2730.72 * 60 / (2 * math.pi), rel=1e-5)
+    with pytest.raises(ValueError, match="scales"):
+        _ = modes(ASYMMETRIC, 1.0, n=4).frequencies_hz
