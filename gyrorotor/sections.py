@@ -27,7 +27,22 @@ __all__ = [
 
 
 def check_positive(obj: object, allow_zero: tuple[str, ...] = ()) -> None:
-    """Validate the real fields of a dataclass: finite and > 0 (>= 0 if in ``allow_zero``)."""
+    """Validate the real fields of a dataclass: finite and > 0 (>= 0 if in ``allow_zero``).
+
+    ``None`` fields are skipped.  Raises ``TypeError`` for non-real values and
+    ``ValueError`` naming the class, field, value and rule otherwise.
+
+    Parameters
+    ----------
+    obj : dataclass instance
+        Object whose fields are checked.
+    allow_zero : tuple of str
+        Fields that may be 0.
+
+    Examples
+    --------
+    >>> check_positive(Circle(0.01))
+    """
     cls = type(obj).__name__
     for f in fields(obj):
         value = getattr(obj, f.name)
