@@ -1,0 +1,36 @@
+"""membrane: circular dielectric elastomer membrane actuators (Chapter 5).
+
+Hyperelastic materials in casadi, the nondimensional actuator of Eq. 5.7,
+equilibria, folds (snap-through and snap-back), path following, dynamics and
+python-control export.  Import from the package: ``import membrane as m``.
+"""
+
+# --- membrane core (issue 5) ---
+from .materials import (
+    ArrudaBoyce,
+    Gent,
+    GentGent,
+    GentThomas,
+    LopezPamies,
+    Material,
+    MooneyRivlin,
+    NeoHookean,
+    Ogden,
+    Yeoh,
+    invariants,
+)
+
+__all__ = [
+    "ArrudaBoyce",
+    "Gent",
+    "GentGent",
+    "GentThomas",
+    "LopezPamies",
+    "Material",
+    "MooneyRivlin",
+    "NeoHookean",
+    "Ogden",
+    "Yeoh",
+    "invariants",
+]
+# --- end membrane core ---

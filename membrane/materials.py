@@ -1,0 +1,219 @@
+"""Incompressible hyperelastic membrane materials (Sec. 5.2.1), each energy written once.
+
+Every model is a frozen dataclass whose only mathematics is its strain energy
+density over the small-strain shear modulus mu, ``energy(lam1, lam2)``, for an
+incompressible membrane (``lam3 = 1/(lam1 lam2)``), written via ``I1`` and
+``I2`` (or the principal stretches for Ogden).  All derivatives come from
+casadi's automatic differentiation (:class:`membrane.hyperelastic.Material`).
+The printed material functions have misprints (ERRATA.md); they serve only as
+independent checks in the tests.
+
+Coefficients are relative to mu (``xi_i = C_i/mu``).  Inconsistent
+coefficients raise ``ValueError``; build with ``strict=False`` and call
+``.normalized()`` for the rescaled, consistent copy.
+
+The series models (``Yeoh``, ``Ogden``, ``LopezPamies``, ``ArrudaBoyce``) live in
+:mod:`membrane.series` and are re-exported here.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import casadi as ca
+
+from .hyperelastic import Material, invariants
+from .series import ArrudaBoyce, LopezPamies, Ogden, Yeoh
+
+__all__ = [
+    "ArrudaBoyce",
+    "Gent",
+    "GentGent",
+    "GentThomas",
+    "LopezPamies",
+    "Material",
+    "MooneyRivlin",
+    "NeoHookean",
+    "Ogden",
+    "Yeoh",
+    "invariants",
+]
+
+
+def _check_real(owner: str, name: str, value: Any, positive: bool = False) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise TypeError(f"{owner}: {name} must be a real number, got {value!r}")
+    if not math.isfinite(value):
+        raise ValueError(f"{owner}: {name} must be finite, got {value!r}")
+    if positive and value <= 0:
+        raise ValueError(f"{owner}: {name} must be positive (> 0), got {value!r}")
+
+
+class _Simple(Material):
+    """Models whose parameters are exactly their dataclass fields (except ``strict``)."""
+
+    @property
+    def parameters(self) -> dict[str, float]:
+        return {
+            f.name: float(getattr(self, f.name))
+            for f in dataclasses.fields(self)
+            if f.name != "strict"
+        }
+
+    @classmethod
+    def _from_parameters(cls, values: dict[str, float], strict: bool) -> Material:
+        return cls(**values, strict=strict)
+
+    def _validate(self) -> None:
+        for f in dataclasses.fields(self):
+            if f.name != "strict":
+                _check_real(type(self).__name__, f.name, getattr(self, f.name))
+
+
+@dataclass(frozen=True)
+class NeoHookean(_Simple):
+    """Neo-Hookean, Eq. 5.10: ``u/mu = (I1 - 3)/2``; ``du/dlam = 2 (lam - lam^-5)`` (Eq. 5.11).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> round(float(m.NeoHookean().material_function(1.5)), 6)
+    2.736626
+    """
+
+    def energy(self, lam1: Any, lam2: Any) -> Any:
+        i1, _ = invariants(lam1, lam2)
+        return (i1 - 3) / 2
+
+    def consistency(self) -> tuple[str, float, float]:
+        return ("(none)", 1.0, 1.0)
+
+    def _rescaled(self, factor: float) -> Material:
+        return self
+
+
+@dataclass(frozen=True)
+class MooneyRivlin(_Simple):
+    """Mooney-Rivlin, Eq. 5.12: ``u/mu = xi1 (I1 - 3) + xi2 (I2 - 3)`` with ``xi1 + xi2 = 1/2``.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> m.MooneyRivlin(xi1=0.4, xi2=0.1).parameters
+    {'xi1': 0.4, 'xi2': 0.1}
+    """
+
+    xi1: float = 0.5
+    xi2: float = 0.0
+
+    def energy(self, lam1: Any, lam2: Any) -> Any:
+        i1, i2 = invariants(lam1, lam2)
+        return self.xi1 * (i1 - 3) + self.xi2 * (i2 - 3)
+
+    def consistency(self) -> tuple[str, float, float]:
+        return ("xi1 + xi2 = 1/2", self.xi1 + self.xi2, 0.5)
+
+    def _rescaled(self, factor: float) -> Material:
+        return MooneyRivlin(xi1=self.xi1 / factor, xi2=self.xi2 / factor)
+
+
+@dataclass(frozen=True)
+class GentThomas(_Simple):
+    """Gent-Thomas, Eq. 5.14: ``u/mu = xi1 (I1 - 3) + xi2 ln(I2/3)`` with ``xi1 + xi2/3 = 1/2``.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> m.GentThomas(xi1=0.4, xi2=0.3).consistency()[1]
+    0.5
+    """
+
+    xi1: float = 0.5
+    xi2: float = 0.0
+
+    def energy(self, lam1: Any, lam2: Any) -> Any:
+        i1, i2 = invariants(lam1, lam2)
+        return self.xi1 * (i1 - 3) + self.xi2 * ca.log(i2 / 3)
+
+    def consistency(self) -> tuple[str, float, float]:
+        return ("xi1 + xi2/3 = 1/2", self.xi1 + self.xi2 / 3, 0.5)
+
+    def _rescaled(self, factor: float) -> Material:
+        return GentThomas(xi1=self.xi1 / factor, xi2=self.xi2 / factor)
+
+
+@dataclass(frozen=True)
+class Gent(_Simple):
+    """Gent, Eq. 5.20 (sign per ERRATA.md): ``u/mu = -(Jm/2) ln(1 - (I1 - 3)/Jm)``.
+
+    Lock-up at ``I1 - 3 = Jm``; :attr:`max_stretch` is the equibiaxial lock-up
+    stretch.  VHB 4910: ``Jm = 138.8`` (Sec. 5.5.3).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> round(m.Gent(Jm=138.8).max_stretch, 4)
+    8.4202
+    """
+
+    Jm: float = 138.8
+
+    def _validate(self) -> None:
+        _check_real("Gent", "Jm", self.Jm, positive=True)
+
+    def energy(self, lam1: Any, lam2: Any) -> Any:
+        i1, _ = invariants(lam1, lam2)
+        return -self.Jm / 2 * ca.log(1 - (i1 - 3) / self.Jm)
+
+    def consistency(self) -> tuple[str, float, float]:
+        return ("(none)", 1.0, 1.0)
+
+    def _rescaled(self, factor: float) -> Material:
+        return self
+
+    @property
+    def lockup_invariant(self) -> float:
+        return float(self.Jm)
+
+
+@dataclass(frozen=True)
+class GentGent(_Simple):
+    """Gent-Gent (Pucci-Saccomandi), Eq. 5.22 (sign per ERRATA.md).
+
+    ``u/mu = -(xi1 Jm/2) ln(1 - (I1 - 3)/Jm) + xi2 ln(I2/3)`` with
+    ``xi1 + 2 xi2/3 = 1``.  Lock-up at ``I1 - 3 = Jm``.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> m.GentGent(xi1=0.7, xi2=0.45, Jm=100.0).consistency()[1]
+    1.0
+    """
+
+    xi1: float = 1.0
+    xi2: float = 0.0
+    Jm: float = 138.8
+
+    def _validate(self) -> None:
+        _check_real("GentGent", "xi1", self.xi1)
+        _check_real("GentGent", "xi2", self.xi2)
+        _check_real("GentGent", "Jm", self.Jm, positive=True)
+
+    def energy(self, lam1: Any, lam2: Any) -> Any:
+        i1, i2 = invariants(lam1, lam2)
+        return -self.xi1 * self.Jm / 2 * ca.log(1 - (i1 - 3) / self.Jm) + self.xi2 * ca.log(
+            i2 / 3
+        )
+
+    def consistency(self) -> tuple[str, float, float]:
+        return ("xi1 + 2 xi2/3 = 1", self.xi1 + 2 * self.xi2 / 3, 1.0)
+
+    def _rescaled(self, factor: float) -> Material:
+        return GentGent(xi1=self.xi1 / factor, xi2=self.xi2 / factor, Jm=self.Jm)
+
+    @property
+    def lockup_invariant(self) -> float:
+        return float(self.Jm)
