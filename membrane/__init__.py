@@ -6,6 +6,8 @@ python-control export.  Import from the package: ``import membrane as m``.
 """
 
 # --- membrane core (issue 5) ---
+from .actuator import VHB4910, CircularMembrane, Elastomer, MembraneScales
+from .equilibria import Equilibrium, Fold, equilibria, folds
 from .materials import (
     ArrudaBoyce,
     Gent,
@@ -21,6 +23,14 @@ from .materials import (
 )
 
 __all__ = [
+    "VHB4910",
+    "CircularMembrane",
+    "Elastomer",
+    "Equilibrium",
+    "Fold",
+    "MembraneScales",
+    "equilibria",
+    "folds",
     "ArrudaBoyce",
     "Gent",
     "GentGent",

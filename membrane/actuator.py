@@ -1,0 +1,399 @@
+"""The pre-stretched circular dielectric membrane actuator of Eq. 5.7 (corrected, ERRATA.md).
+
+Nondimensional equation of motion, with ``x = [lam, lam']`` and ``' = d/dtau``::
+
+    [1 + (2/3) eta^2 lam^-6] lam'' - 2 eta^2 lam^-7 lam'^2 + 2 du/dlam - 4 phi^2 lam^3
+        + damping lam' = 4 chi
+
+(the ``damping`` term is an optional linear viscous extension; 0 is the
+dissertation's conservative model).  Equilibria satisfy Eq. 5.8,
+``r(lam, phi) = du/dlam - 2 phi^2 lam^3 - 2 chi = 0``.  The undamped motion
+conserves ``E = (1/2) m(lam) lam'^2 + V(lam; phi)`` with
+``m = 1 + (2/3) eta^2 lam^-6`` and ``V = 2u - phi^2 lam^4 - 4 chi lam``.
+
+Scales (Eq. 5.6): ``tau = t sqrt(mu/rho)/R0``, ``eta = H0/R0``,
+``phi = sqrt(eps/mu) Phi/H0``, ``chi = P/(2 pi mu H0 R0)``.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import casadi as ca
+import numpy as np
+import scipy.constants
+
+from .hyperelastic import Material
+from .materials import Gent
+
+__all__ = [
+    "EPSILON_0",
+    "VHB4910",
+    "CircularMembrane",
+    "Elastomer",
+    "MembraneScales",
+]
+
+#: Vacuum permittivity (F/m), CODATA (the dissertation rounds it to 8.854e-12, Sec. 5.5.3).
+EPSILON_0: float = scipy.constants.epsilon_0
+
+
+def _real(owner: str, name: str, value: Any, *, positive: bool = False,
+          nonnegative: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
+        raise TypeError(f"{owner}: {name} must be a real number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{owner}: {name} must be finite, got {value!r}")
+    if positive and value <= 0:
+        raise ValueError(f"{owner}: {name} must be positive (> 0), got {value!r}")
+    if nonnegative and value < 0:
+        raise ValueError(f"{owner}: {name} must be non-negative (>= 0), got {value!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class MembraneScales:
+    """SI scales of the nondimensionalisation, Eq. 5.6.
+
+    Parameters
+    ----------
+    shear_modulus : float
+        Small-strain shear modulus mu (Pa).
+    permittivity : float
+        Absolute permittivity ``eps = eps_r eps_0`` (F/m).
+    density : float
+        Mass density rho (kg/m^3).
+    thickness : float
+        Undeformed thickness H0 (m).
+    radius : float
+        Undeformed radius R0 (m).
+
+    Examples
+    --------
+    >>> s = MembraneScales(16.92e3, 4.14 * EPSILON_0, 590.0, 1e-3, 6.35e-3)
+    >>> round(s.load(2.043), 3)  # chi -> P (N)
+    1.379
+    """
+
+    shear_modulus: float
+    permittivity: float
+    density: float
+    thickness: float
+    radius: float
+
+    def __post_init__(self) -> None:
+        for name in ("shear_modulus", "permittivity", "density", "thickness", "radius"):
+            object.__setattr__(self, name, _real("MembraneScales", name, getattr(self, name),
+                                                 positive=True))
+
+    @property
+    def time(self) -> float:
+        """Time scale ``R0 sqrt(rho/mu)`` (s): ``t = time * tau``."""
+        return self.radius * math.sqrt(self.density / self.shear_modulus)
+
+    @property
+    def voltage(self) -> float:
+        """Voltage scale ``H0 sqrt(mu/eps)`` (V): ``Phi = voltage * phi``."""
+        return self.thickness * math.sqrt(self.shear_modulus / self.permittivity)
+
+    @property
+    def force(self) -> float:
+        """Force scale ``2 pi mu H0 R0`` (N): ``P = force * chi``."""
+        return 2 * math.pi * self.shear_modulus * self.thickness * self.radius
+
+    @property
+    def eta(self) -> float:
+        """Aspect ratio ``H0/R0`` (-)."""
+        return self.thickness / self.radius
+
+    def phi(self, volts: Any) -> Any:
+        """Nondimensional voltage phi from volts."""
+        return np.asarray(volts, dtype=float) / self.voltage
+
+    def volts(self, phi: Any) -> Any:
+        """Volts from the nondimensional voltage phi."""
+        return np.asarray(phi, dtype=float) * self.voltage
+
+    def chi(self, load: Any) -> Any:
+        """Nondimensional load chi from the radial load P (N)."""
+        return np.asarray(load, dtype=float) / self.force
+
+    def load(self, chi: Any) -> Any:
+        """Radial load P (N) from chi."""
+        return float(chi) * self.force if np.ndim(chi) == 0 else np.asarray(chi) * self.force
+
+    def tau(self, seconds: Any) -> Any:
+        """Nondimensional time tau from seconds."""
+        return np.asarray(seconds, dtype=float) / self.time
+
+    def seconds(self, tau: Any) -> Any:
+        """Seconds from nondimensional time tau."""
+        return np.asarray(tau, dtype=float) * self.time
+
+
+@dataclass(frozen=True)
+class Elastomer:
+    """A dielectric elastomer: shear modulus, Gent limit, relative permittivity and density.
+
+    Examples
+    --------
+    >>> VHB4910.material
+    Gent(Jm=138.8)
+    """
+
+    name: str
+    shear_modulus: float  # Pa
+    Jm: float  # Gent limiting invariant (-)
+    relative_permittivity: float  # (-)
+    density: float  # kg/m^3
+
+    @property
+    def permittivity(self) -> float:
+        """Absolute permittivity ``eps_r eps_0`` (F/m)."""
+        return self.relative_permittivity * EPSILON_0
+
+    @property
+    def material(self) -> Gent:
+        """Gent material with this elastomer's ``Jm``."""
+        return Gent(Jm=self.Jm)
+
+
+#: VHB 4910 acrylic elastomer, Sec. 5.5.3 (mu = 16.92 kPa, Jm = 138.8, eps_r = 4.14, rho = 590).
+VHB4910 = Elastomer("VHB 4910", shear_modulus=16.92e3, Jm=138.8, relative_permittivity=4.14,
+                    density=590.0)
+
+
+@dataclass(frozen=True)
+class CircularMembrane:
+    """Nondimensional pre-stretched circular membrane actuator (Eq. 5.7, ERRATA.md).
+
+    Parameters
+    ----------
+    material : Material
+        Hyperelastic material (normalised by mu).
+    chi : float
+        Nondimensional radial load ``P/(2 pi mu H0 R0)`` (>= 0).
+    eta : float
+        Aspect ratio ``H0/R0`` (>= 0; 0 neglects the axial kinetic energy).
+    damping : float
+        Optional linear viscous damping coefficient (>= 0; 0 = conservative).
+    scales : MembraneScales, optional
+        SI scales, set by :meth:`from_physical`.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+    >>> round(mem.prestretch, 3)  # Sec. 5.6.1
+    1.283
+    """
+
+    material: Material
+    chi: float
+    eta: float = 0.0
+    damping: float = 0.0
+    scales: MembraneScales | None = field(default=None, compare=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.material, Material):
+            raise TypeError(
+                f"CircularMembrane: material must be a membrane.Material, got {self.material!r}"
+            )
+        object.__setattr__(self, "chi", _real("CircularMembrane", "chi", self.chi,
+                                              nonnegative=True))
+        object.__setattr__(self, "eta", _real("CircularMembrane", "eta", self.eta,
+                                              nonnegative=True))
+        object.__setattr__(self, "damping", _real("CircularMembrane", "damping", self.damping,
+                                                  nonnegative=True))
+        if self.scales is not None and not isinstance(self.scales, MembraneScales):
+            raise TypeError(f"CircularMembrane: scales must be MembraneScales, got {self.scales!r}")
+
+    # ------------------------------------------------------------ construction
+    @classmethod
+    def from_physical(
+        cls,
+        material: Material,
+        shear_modulus: float,
+        permittivity: float,
+        density: float,
+        thickness: float,
+        radius: float,
+        load: float | None = None,
+        prestretch: float | None = None,
+        damping: float = 0.0,
+    ) -> CircularMembrane:
+        """Membrane from SI data; give exactly one of ``load`` (N) and ``prestretch``.
+
+        Parameters
+        ----------
+        material : Material
+            Hyperelastic material.
+        shear_modulus : float
+            mu (Pa).
+        permittivity : float
+            Absolute permittivity (F/m), e.g. ``VHB4910.permittivity``.
+        density : float
+            rho (kg/m^3).
+        thickness, radius : float
+            Undeformed H0 and R0 (m).
+        load : float, optional
+            Radial load P (N).
+        prestretch : float, optional
+            Equilibrium stretch at zero voltage (>= 1); sets ``chi = (du/dlam)/2`` (Eq. 5.8).
+        damping : float
+            Nondimensional viscous damping (default 0).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> v = m.VHB4910
+        >>> mem = m.CircularMembrane.from_physical(
+        ...     v.material, v.shear_modulus, v.permittivity, v.density, thickness=1e-3,
+        ...     radius=6.35e-3, prestretch=2.0)
+        >>> round(mem.chi, 3), round(mem.load, 3)  # Sec. 5.7.1
+        (2.043, 1.379)
+        """
+        scales = MembraneScales(shear_modulus, permittivity, density, thickness, radius)
+        if (load is None) == (prestretch is None):
+            raise ValueError(
+                "CircularMembrane.from_physical: give exactly one of load (N) and prestretch, "
+                f"got load={load!r}, prestretch={prestretch!r}"
+            )
+        if load is not None:
+            load = _real("from_physical", "load", load, nonnegative=True)
+            chi = float(scales.chi(load))
+        else:
+            prestretch = _real("from_physical", "prestretch", prestretch)
+            if prestretch < 1:
+                raise ValueError(
+                    f"from_physical: prestretch must be >= 1 (tensile load), got {prestretch!r}"
+                )
+            chi = 0.5 * float(material.material_function(prestretch))
+        return cls(material, chi=chi, eta=scales.eta, damping=damping, scales=scales)
+
+    def _need_scales(self) -> MembraneScales:
+        if self.scales is None:
+            raise ValueError(
+                "CircularMembrane: no SI scales; build it with CircularMembrane.from_physical"
+            )
+        return self.scales
+
+    @property
+    def load(self) -> float:
+        """Radial load P (N); needs scales."""
+        return float(self._need_scales().load(self.chi))
+
+    def phi_from_volts(self, volts: Any) -> Any:
+        """Nondimensional voltage from volts (needs scales)."""
+        return self._need_scales().phi(volts)
+
+    def volts_from_phi(self, phi: Any) -> Any:
+        """Volts from the nondimensional voltage (needs scales)."""
+        return self._need_scales().volts(phi)
+
+    def tau_from_seconds(self, seconds: Any) -> Any:
+        """Nondimensional time from seconds (needs scales)."""
+        return self._need_scales().tau(seconds)
+
+    def seconds_from_tau(self, tau: Any) -> Any:
+        """Seconds from nondimensional time (needs scales)."""
+        return self._need_scales().seconds(tau)
+
+    # ------------------------------------------------------------------- model
+    @property
+    def max_stretch(self) -> float:
+        """Lock-up stretch of the material (``math.inf`` if none)."""
+        return self.material.max_stretch
+
+    @functools.cached_property
+    def _casadi(self) -> dict[str, ca.Function]:
+        lam, rate, phi, chi = (ca.SX.sym(n) for n in ("lam", "rate", "phi", "chi"))
+        u = self.material.energy(lam, lam)
+        du = ca.gradient(u, lam)
+        mass = 1 + (2 / 3) * self.eta**2 * lam**-6
+        acc = (4 * chi + 4 * phi**2 * lam**3 - 2 * du + 2 * self.eta**2 * lam**-7 * rate**2
+               - self.damping * rate) / mass
+        x = ca.vertcat(lam, rate)
+        xdot = ca.vertcat(rate, ca.substitute(acc, chi, self.chi))
+        r = du - 2 * phi**2 * lam**3 - 2 * chi
+        r_lam = ca.gradient(r, lam)
+        h = lam * ca.gradient(du, lam) - 3 * (du - 2 * chi)  # g'(lam) * 2 lam^4
+        energy_pot = 2 * u - phi**2 * lam**4 - 4 * self.chi * lam
+        aug = ca.vertcat(r, r_lam)
+        z = ca.vertcat(lam, phi)
+        return {
+            "augmented": ca.Function("augmented", [z, chi], [aug, ca.jacobian(aug, z)],
+                                     ["z", "chi"], ["F", "J"]),
+            "ode": ca.Function("ode", [x, phi], [xdot], ["x", "phi"], ["xdot"]),
+            "residual": ca.Function("residual", [lam, phi, chi], [r, r_lam, ca.gradient(r, phi)],
+                                    ["lam", "phi", "chi"], ["r", "r_lam", "r_phi"]),
+            "fold": ca.Function("fold", [lam, chi], [h, ca.gradient(h, lam),
+                                                    (du - 2 * chi) / (2 * lam**3)],
+                                ["lam", "chi"], ["h", "h_lam", "phi2"]),
+            "energy": ca.Function("energy", [x, phi], [0.5 * mass * rate**2 + energy_pot,
+                                                       energy_pot, mass],
+                                  ["x", "phi"], ["E", "V", "m"]),
+        }
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        state.pop("_casadi", None)
+        return state
+
+    @property
+    def ode(self) -> ca.Function:
+        """casadi Function ``ode(x, phi) -> x'`` with ``x = [lam, lam']`` (Eq. 5.7)."""
+        return self._casadi["ode"]
+
+    @property
+    def residual(self) -> ca.Function:
+        """casadi Function ``(lam, phi, chi) -> (r, dr/dlam, dr/dphi)`` of Eq. 5.8."""
+        return self._casadi["residual"]
+
+    def equilibrium_residual(self, stretch: Any, phi: Any) -> Any:
+        """Residual ``du/dlam - 2 phi^2 lam^3 - 2 chi`` of Eq. 5.8 (vectorised)."""
+        lam = np.asarray(stretch, dtype=float)
+        self.material.check_stretch(lam)
+        ph = np.broadcast_to(np.asarray(phi, dtype=float), lam.shape)
+        out = self.residual(lam.reshape(1, -1), ph.reshape(1, -1), self.chi)[0]
+        res = np.asarray(out).reshape(lam.shape)
+        return float(res) if res.ndim == 0 else res
+
+    def stiffness(self, stretch: Any, phi: Any) -> Any:
+        """Linearised stiffness ``2 dr/dlam = 2 d2u/dlam2 - 12 phi^2 lam^2`` (> 0: stable)."""
+        lam = np.asarray(stretch, dtype=float)
+        self.material.check_stretch(lam)
+        return 2 * self.material.material_stiffness(lam) - 12 * np.asarray(phi) ** 2 * lam**2
+
+    def phi_squared(self, stretch: Any) -> Any:
+        """Explicit equilibrium branch ``phi^2 = (du/dlam - 2 chi)/(2 lam^3)`` (Eq. 5.8)."""
+        lam = np.asarray(stretch, dtype=float)
+        return (self.material.material_function(lam) - 2 * self.chi) / (2 * lam**3)
+
+    def energy(self, state: Any, phi: float) -> Any:
+        """Total energy ``(1/2) m lam'^2 + V`` at states of shape (2,) or (2, n)."""
+        x = np.asarray(state, dtype=float).reshape(2, -1)
+        e = np.asarray(self._casadi["energy"](x, phi)[0]).ravel()
+        return float(e[0]) if np.ndim(state) == 1 else e
+
+    def potential(self, stretch: Any, phi: float) -> Any:
+        """Potential ``V = 2u - phi^2 lam^4 - 4 chi lam`` (vectorised)."""
+        lam = np.asarray(stretch, dtype=float)
+        self.material.check_stretch(lam)
+        return 2 * self.material.strain_energy(lam) - phi**2 * lam**4 - 4 * self.chi * lam
+
+    @functools.cached_property
+    def prestretch(self) -> float:
+        """Equilibrium stretch at ``phi = 0`` (the smallest stable one)."""
+        from .equilibria import equilibria
+
+        stable = [e.stretch for e in equilibria(self, 0.0) if e.stable]
+        if not stable:
+            raise ValueError(
+                f"CircularMembrane: no stable equilibrium at phi = 0 for chi={self.chi}"
+            )
+        return stable[0]

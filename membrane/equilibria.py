@@ -1,0 +1,231 @@
+"""Equilibria of the circular membrane (Eq. 5.8) and its folds (snap-through, snap-back).
+
+Equilibria solve ``r(lam, phi) = du/dlam - 2 phi^2 lam^3 - 2 chi = 0``, which is
+``phi^2 = g(lam) = (du/dlam - 2 chi)/(2 lam^3)``.  The critical points of ``g``
+(roots of ``h = lam d2u/dlam2 - 3 (du/dlam - 2 chi)``, ``g' = h/(2 lam^4)``) are
+the folds.  They are bracketed on a dense grid (logarithmic, clustered at the
+lock-up), refined by Brent's method and polished by Newton on the augmented
+system ``r = 0, dr/dlam = 0``.  Between consecutive folds ``g`` is monotone, so
+each monotone piece holds at most one equilibrium: bracketing there cannot miss
+a root near a fold or near the lock-up.  Each root is polished by Newton on the
+casadi residual.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from scipy.optimize import brentq
+
+from .actuator import CircularMembrane
+
+__all__ = ["DEFAULT_STRETCH_MAX", "Equilibrium", "Fold", "FoldKind", "equilibria", "folds"]
+
+FoldKind = Literal["snap-through", "snap-back"]
+
+#: Upper end of the stretch range searched for materials without lock-up.
+DEFAULT_STRETCH_MAX = 100.0
+#: Relative distance to the lock-up stretch kept free by the searches.
+LOCKUP_MARGIN = 1e-12
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """One equilibrium: nondimensional voltage, radial stretch and stability.
+
+    ``stable`` is the sign of the linearised stiffness ``2 dr/dlam`` (positive: stable).
+    """
+
+    phi: float
+    stretch: float
+    stable: bool
+
+    @property
+    def axial_stretch(self) -> float:
+        """Thickness stretch ``1/lam^2`` (incompressibility)."""
+        return 1.0 / self.stretch**2
+
+
+@dataclass(frozen=True)
+class Fold:
+    """A fold (turning point) of the equilibrium curve: ``r = 0`` and ``dr/dlam = 0``."""
+
+    phi: float
+    stretch: float
+    kind: FoldKind
+
+    @property
+    def axial_stretch(self) -> float:
+        """Thickness stretch ``1/lam^2``."""
+        return 1.0 / self.stretch**2
+
+
+def _check_membrane(membrane: object) -> CircularMembrane:
+    if not isinstance(membrane, CircularMembrane):
+        raise TypeError(f"membrane must be a CircularMembrane, got {membrane!r}")
+    return membrane
+
+
+def _check_phi(phi: object) -> float:
+    if isinstance(phi, bool) or not isinstance(phi, (int, float, np.floating, np.integer)):
+        raise TypeError(f"phi must be a real number, got {phi!r}")
+    phi = float(phi)
+    if not math.isfinite(phi):
+        raise ValueError(f"phi must be finite, got {phi!r}")
+    return phi
+
+
+def stretch_range(membrane: CircularMembrane, stretch_max: float | None = None) -> tuple[float,
+                                                                                          float]:
+    """Admissible equibiaxial stretch interval ``[1, min(lock-up, stretch_max)]`` searched."""
+    lock = membrane.max_stretch
+    top = lock * (1 - LOCKUP_MARGIN) if math.isfinite(lock) else DEFAULT_STRETCH_MAX
+    if stretch_max is not None:
+        if not (math.isfinite(stretch_max) and stretch_max > 1):
+            raise ValueError(f"stretch_max must be finite and > 1, got {stretch_max!r}")
+        top = min(top, float(stretch_max))
+    return 1.0, top
+
+
+def _grid(lo: float, hi: float, clustered: bool) -> np.ndarray:
+    grid = np.exp(np.linspace(math.log(lo), math.log(hi), 4000))
+    if clustered:
+        grid = np.concatenate([grid, hi - (hi - lo) * np.logspace(-1, -10, 200)])
+    return np.unique(grid)
+
+
+@functools.lru_cache(maxsize=64)
+def _critical_points(membrane: CircularMembrane, lo: float, hi: float) -> tuple[tuple, ...]:
+    """Critical points ``(lam, g, kind)`` of g on [lo, hi] with the sign change of h."""
+    fold_fn = membrane._casadi["fold"]
+    lam = _grid(lo, hi, math.isfinite(membrane.max_stretch))
+    h = np.asarray(fold_fn(lam.reshape(1, -1), membrane.chi)[0]).ravel()
+
+    def hf(x: float) -> float:
+        return float(fold_fn(x, membrane.chi)[0])
+
+    out = []
+    for i in np.flatnonzero(np.sign(h[:-1]) * np.sign(h[1:]) < 0):
+        x = brentq(hf, lam[i], lam[i + 1], xtol=1e-15, rtol=4 * np.finfo(float).eps)
+        g = float(fold_fn(x, membrane.chi)[2])
+        kind = "snap-through" if h[i] > 0 else "snap-back"
+        out.append((x, g, kind))
+    return tuple(out)
+
+
+def _newton_root(membrane: CircularMembrane, lam: float, phi: float, a: float, b: float) -> float:
+    res = membrane.residual
+    for _ in range(8):
+        r, r_lam, _ = (float(v) for v in res(lam, phi, membrane.chi))
+        if r_lam == 0 or not math.isfinite(r):
+            break
+        new = lam - r / r_lam
+        if not (a <= new <= b) or abs(new - lam) <= 1e-15 * lam:
+            break
+        lam = new
+    return lam
+
+
+def equilibria(membrane: CircularMembrane, phi: float,
+               stretch_max: float | None = None) -> list[Equilibrium]:
+    """Every equilibrium at the voltage ``phi`` on ``[1, lock-up)``, sorted by stretch.
+
+    Parameters
+    ----------
+    membrane : CircularMembrane
+        The actuator.
+    phi : float
+        Nondimensional voltage (its sign does not matter).
+    stretch_max : float, optional
+        Upper end of the search (default: the lock-up stretch, or
+        ``DEFAULT_STRETCH_MAX`` = 100 for materials without lock-up).
+
+    Returns
+    -------
+    list of Equilibrium
+        Sorted by stretch; ``stable`` is the sign of the linearised stiffness.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+    >>> [round(e.stretch, 3) for e in m.equilibria(mem, 0.3)]
+    [1.419, 2.924, 7.61]
+    """
+    membrane = _check_membrane(membrane)
+    phi = _check_phi(phi)
+    lo, hi = stretch_range(membrane, stretch_max)
+    crit = _critical_points(membrane, lo, hi)
+    fold_fn = membrane._casadi["fold"]
+    phi2 = phi * phi
+    knots = [lo] + [c[0] for c in crit] + [hi]
+    gk = [float(fold_fn(x, membrane.chi)[2]) - phi2 for x in knots]
+
+    def f(x: float) -> float:
+        return float(membrane.residual(x, phi, membrane.chi)[0])
+
+    roots: list[float] = []
+    for (a, b), (fa, fb) in zip(zip(knots[:-1], knots[1:], strict=True),
+                                zip(gk[:-1], gk[1:], strict=True), strict=True):
+        if fa == 0:
+            roots.append(a)
+        elif fa * fb < 0:
+            x = brentq(f, a, b, xtol=1e-14, rtol=4 * np.finfo(float).eps)
+            roots.append(_newton_root(membrane, x, phi, a, b))
+    if gk[-1] == 0:
+        roots.append(hi)
+    roots = sorted(roots)
+    unique = [x for i, x in enumerate(roots) if i == 0 or x - roots[i - 1] > 1e-12 * x]
+    return [
+        Equilibrium(phi=phi, stretch=x, stable=bool(membrane.residual(x, phi, membrane.chi)[1] > 0))
+        for x in unique
+    ]
+
+
+def folds(membrane: CircularMembrane, stretch_max: float | None = None) -> list[Fold]:
+    """Snap-through and snap-back points, exact solutions of ``r = 0, dr/dlam = 0``.
+
+    A local maximum of ``phi(lam)`` along the equilibrium curve is a
+    snap-through (the small-stretch stable branch ends), a local minimum a
+    snap-back.  Folds at ``phi^2 <= 0`` are not physical and are left out.
+
+    Parameters
+    ----------
+    membrane : CircularMembrane
+        The actuator.
+    stretch_max : float, optional
+        Upper end of the search (see :func:`equilibria`).
+
+    Returns
+    -------
+    list of Fold
+        Sorted by stretch, with ``phi > 0``.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+    >>> [(round(f.phi, 3), round(f.stretch, 2), f.kind) for f in m.folds(mem)]
+    [(0.369, 1.77, 'snap-through'), (0.224, 5.72, 'snap-back')]
+    """
+    membrane = _check_membrane(membrane)
+    lo, hi = stretch_range(membrane, stretch_max)
+    aug = membrane._casadi["augmented"]
+    out = []
+    for lam, g, kind in _critical_points(membrane, lo, hi):
+        if g <= 0:
+            continue
+        z = np.array([lam, math.sqrt(g)])
+        for _ in range(20):
+            fz, jz = aug(z, membrane.chi)
+            fz, jz = np.asarray(fz).ravel(), np.asarray(jz)
+            step = np.linalg.solve(jz, fz)
+            z = z - step
+            if np.max(np.abs(step) / np.abs(z)) < 1e-15:
+                break
+        out.append(Fold(phi=float(abs(z[1])), stretch=float(z[0]), kind=kind))
+    return out
