@@ -7,6 +7,7 @@ python-control export.  Import from the package: ``import membrane as m``.
 
 # --- membrane core (issue 5) ---
 from .actuator import VHB4910, CircularMembrane, Elastomer, MembraneScales
+from .continuation import ContinuationFold, ContinuationResult, continuation
 from .equilibria import Equilibrium, Fold, equilibria, folds
 from .materials import (
     ArrudaBoyce,
@@ -21,13 +22,22 @@ from .materials import (
     Yeoh,
     invariants,
 )
+from .paths import Cusp, EquilibriumPath, FoldCurve, fold_curve, trace
 
 __all__ = [
     "VHB4910",
     "CircularMembrane",
     "Elastomer",
     "Equilibrium",
+    "ContinuationFold",
+    "ContinuationResult",
+    "Cusp",
+    "EquilibriumPath",
     "Fold",
+    "FoldCurve",
+    "continuation",
+    "fold_curve",
+    "trace",
     "MembraneScales",
     "equilibria",
     "folds",

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["material_plot"]
+__all__ = ["equilibrium_path_plot", "fold_curve_plot", "material_plot"]
 
 
 def _axes(ax: Any) -> Any:
@@ -50,5 +50,90 @@ def material_plot(material: Any, ax: Any = None, stretch: Any = None) -> Any:
     ax.plot(stretch, material.material_function(stretch), label=type(material).__name__)
     ax.set_xlabel(r"stretch $\lambda$ (-)")
     ax.set_ylabel(r"material function $\partial \hat u_m/\partial\lambda$ (-)")
+    ax.legend()
+    return ax
+
+
+def _runs(mask: np.ndarray) -> list[slice]:
+    """Contiguous runs of equal values of a boolean mask (overlapping by one point)."""
+    edges = np.flatnonzero(np.diff(mask.astype(int))) + 1
+    starts = np.concatenate([[0], edges])
+    stops = np.concatenate([edges + 1, [mask.size]])
+    return [slice(a, min(b, mask.size)) for a, b in zip(starts, stops, strict=True)]
+
+
+def equilibrium_path_plot(path: Any, ax: Any = None) -> Any:
+    """Equilibrium stretch versus voltage in the style of Fig. 5.4a.
+
+    Stable branches solid, unstable dashed, the band of three equilibria
+    shaded and the folds marked.
+
+    Parameters
+    ----------
+    path : membrane.EquilibriumPath
+        Result of :func:`membrane.trace`.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw in.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> ax = equilibrium_path_plot(m.trace(m.CircularMembrane(m.Gent(), chi=1.0)))
+    """
+    ax = _axes(ax)
+    first = {True: True, False: True}
+    for run in _runs(path.stable):
+        stable = bool(path.stable[run.start])
+        label = ("stable" if stable else "unstable") if first[stable] else None
+        first[stable] = False
+        ax.plot(path.phi[run], path.stretch[run], "-" if stable else "--", color="k",
+                label=label)
+    if path.band is not None:
+        ax.axvspan(*path.band, color="0.85", zorder=0, label="three equilibria")
+    markers = {"snap-through": ("o", "tab:red"), "snap-back": ("s", "tab:blue")}
+    for fold in path.folds:
+        marker, color = markers[fold.kind]
+        ax.plot(fold.phi, fold.stretch, marker, color=color,
+                label=f"{fold.kind} ($\\phi$ = {fold.phi:.3f}, $\\lambda$ = {fold.stretch:.2f})")
+    ax.set_xlabel(r"voltage $\phi$ (-)")
+    ax.set_ylabel(r"stretch $\lambda$ (-)")
+    ax.set_title(f"equilibria, $\\chi$ = {path.chi:g}")
+    ax.legend(loc="upper left", fontsize="small")
+    return ax
+
+
+def fold_curve_plot(curve: Any, ax: Any = None) -> Any:
+    """Snap-through and snap-back voltages versus the load chi, with the cusp.
+
+    Parameters
+    ----------
+    curve : membrane.FoldCurve
+        Result of :func:`membrane.fold_curve`.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw in.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> ax = fold_curve_plot(m.fold_curve(m.CircularMembrane(m.Gent(), chi=1.0), (0.5, 4.0)))
+    """
+    ax = _axes(ax)
+    for kind, style in (("snap-through", "-"), ("snap-back", "--")):
+        sel = curve.kind == kind
+        if sel.any():
+            ax.plot(curve.chi[sel], curve.phi[sel], style, color="k", label=kind)
+    if curve.cusp is not None:
+        ax.plot(curve.cusp.chi, curve.cusp.phi, "o", color="tab:red",
+                label=f"cusp ($\\chi$ = {curve.cusp.chi:.3f})")
+    ax.set_xlabel(r"load $\chi$ (-)")
+    ax.set_ylabel(r"fold voltage $\phi$ (-)")
     ax.legend()
     return ax
