@@ -9,6 +9,7 @@ python-control export.  Import from the package: ``import membrane as m``.
 from .actuator import VHB4910, CircularMembrane, Elastomer, MembraneScales
 from .continuation import ContinuationFold, ContinuationResult, continuation
 from .equilibria import Equilibrium, Fold, equilibria, folds
+from .lti import linearize, natural_frequency, to_nlsys
 from .materials import (
     ArrudaBoyce,
     Gent,
@@ -23,6 +24,7 @@ from .materials import (
     invariants,
 )
 from .paths import Cusp, EquilibriumPath, FoldCurve, fold_curve, trace
+from .simulate import SimulationResult, dynamic_snap_through, simulate
 
 __all__ = [
     "VHB4910",
@@ -35,7 +37,13 @@ __all__ = [
     "EquilibriumPath",
     "Fold",
     "FoldCurve",
+    "SimulationResult",
     "continuation",
+    "dynamic_snap_through",
+    "linearize",
+    "natural_frequency",
+    "simulate",
+    "to_nlsys",
     "fold_curve",
     "trace",
     "MembraneScales",

@@ -10,7 +10,12 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["equilibrium_path_plot", "fold_curve_plot", "material_plot"]
+__all__ = [
+    "equilibrium_path_plot",
+    "fold_curve_plot",
+    "material_plot",
+    "simulation_plot",
+]
 
 
 def _axes(ax: Any) -> Any:
@@ -136,4 +141,36 @@ def fold_curve_plot(curve: Any, ax: Any = None) -> Any:
     ax.set_xlabel(r"load $\chi$ (-)")
     ax.set_ylabel(r"fold voltage $\phi$ (-)")
     ax.legend()
+    return ax
+
+
+def simulation_plot(result: Any, ax: Any = None) -> Any:
+    """Stretch versus nondimensional time, with the voltage on a twin axis.
+
+    Parameters
+    ----------
+    result : membrane.SimulationResult
+        Result of :func:`membrane.simulate`.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw in.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The stretch axes (the voltage twin is ``ax.right_ax``).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> res = m.simulate(m.CircularMembrane(m.Gent(), chi=1.0), 0.2, t_final=5.0)
+    >>> ax = simulation_plot(res)
+    """
+    ax = _axes(ax)
+    ax.plot(result.t, result.stretch, color="k", label=r"stretch $\lambda$")
+    ax.set_xlabel(r"time $\tau$ (-)")
+    ax.set_ylabel(r"stretch $\lambda$ (-)")
+    right = ax.twinx()
+    right.plot(result.t, result.phi, color="tab:red", lw=1, label=r"voltage $\phi$")
+    right.set_ylabel(r"voltage $\phi$ (-)", color="tab:red")
+    ax.right_ax = right
     return ax

@@ -1,0 +1,134 @@
+"""python-control export of the membrane: linearisation and the nonlinear I/O system.
+
+States ``stretch`` (lam) and ``rate`` (lam' = dlam/dtau), input ``phi``,
+outputs ``stretch`` and ``rate``; nondimensional time tau.  Both systems come
+from the same casadi Function ``membrane.ode`` (the linearisation by AD).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import casadi as ca
+import control
+import numpy as np
+
+from .actuator import CircularMembrane
+from .equilibria import Equilibrium, _check_membrane
+
+__all__ = ["STATES", "linearize", "natural_frequency", "to_nlsys"]
+
+#: Names of the states and outputs of every exported system.
+STATES = ["stretch", "rate"]
+
+
+def _jacobians(membrane: CircularMembrane, stretch: float, phi: float) -> tuple[np.ndarray,
+                                                                                np.ndarray]:
+    x, u = ca.SX.sym("x", 2), ca.SX.sym("u")
+    f = membrane.ode(x, u)
+    jac = ca.Function("membrane_ode_jacobian", [x, u], [ca.jacobian(f, x), ca.jacobian(f, u)])
+    a, b = jac([stretch, 0.0], phi)
+    return np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+
+
+def linearize(membrane: CircularMembrane, equilibrium: Equilibrium,
+              name: str | None = None) -> control.StateSpace:
+    """Linearise Eq. 5.7 about an equilibrium: ``delta phi -> (delta lam, delta lam')``.
+
+    Parameters
+    ----------
+    membrane : CircularMembrane
+        The actuator.
+    equilibrium : Equilibrium
+        From :func:`membrane.equilibria` (its residual is checked).
+    name : str, optional
+        System name (default ``"membrane_lin"``).
+
+    Returns
+    -------
+    control.StateSpace
+        States and outputs ``stretch``, ``rate``; input ``phi``.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+    >>> sys = m.linearize(mem, m.equilibria(mem, 0.3)[1])  # the unstable middle branch
+    >>> bool(max(sys.poles().real) > 0)
+    True
+    """
+    membrane = _check_membrane(membrane)
+    if not isinstance(equilibrium, Equilibrium):
+        raise TypeError(f"equilibrium must be a membrane.Equilibrium, got {equilibrium!r}")
+    res = membrane.equilibrium_residual(equilibrium.stretch, equilibrium.phi)
+    if not abs(res) <= 1e-8 * max(1.0, abs(membrane.chi)):
+        raise ValueError(
+            f"linearize: {equilibrium} is not an equilibrium of this membrane (residual {res:.3g})"
+        )
+    a, b = _jacobians(membrane, equilibrium.stretch, equilibrium.phi)
+    return control.ss(a, b, np.eye(2), np.zeros((2, 1)), states=STATES, inputs=["phi"],
+                      outputs=STATES, name=name or "membrane_lin")
+
+
+def natural_frequency(membrane: CircularMembrane, equilibrium: Equilibrium) -> float:
+    """Undamped natural frequency ``sqrt(k/m)`` (rad per unit tau) at a stable equilibrium.
+
+    ``k = 2 d2u/dlam2 - 12 phi^2 lam^2`` is the linearised stiffness; 0 at a
+    fold, NaN on the unstable branch.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> mem = m.CircularMembrane(m.NeoHookean(), chi=0.0)
+    >>> round(m.natural_frequency(mem, m.equilibria(mem, 0.0)[0]), 6)  # sqrt(24)
+    4.898979
+    """
+    membrane = _check_membrane(membrane)
+    lam = equilibrium.stretch
+    k = float(membrane.stiffness(lam, equilibrium.phi))
+    mass = 1 + (2 / 3) * membrane.eta**2 * lam**-6
+    return math.sqrt(k / mass) if k >= 0 else math.nan
+
+
+class _Update:
+    """Picklable ``updfcn(t, x, u, params)`` wrapping the casadi ode Function."""
+
+    def __init__(self, membrane: CircularMembrane) -> None:
+        self.membrane = membrane
+
+    def __call__(self, t: float, x: Any, u: Any, params: Any = None) -> np.ndarray:
+        phi = float(np.ravel(u)[0])
+        return np.asarray(self.membrane.ode(np.ravel(x), phi), dtype=float).ravel()
+
+
+def _output(t: float, x: Any, u: Any, params: Any = None) -> np.ndarray:
+    return np.asarray(x, dtype=float).ravel()
+
+
+def to_nlsys(membrane: CircularMembrane, name: str | None = None) -> control.NonlinearIOSystem:
+    """The nonlinear membrane (Eq. 5.7) as a ``control.NonlinearIOSystem``.
+
+    Parameters
+    ----------
+    membrane : CircularMembrane
+        The actuator.
+    name : str, optional
+        System name (default ``"membrane"``).
+
+    Returns
+    -------
+    control.NonlinearIOSystem
+        ``updfcn(t, x, u, params)`` evaluates ``membrane.ode``; states and
+        outputs ``stretch``, ``rate``; input ``phi``.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> sys = m.to_nlsys(m.CircularMembrane(m.Gent(), chi=1.0))
+    >>> sys.state_labels, sys.input_labels
+    (['stretch', 'rate'], ['phi'])
+    """
+    membrane = _check_membrane(membrane)
+    return control.nlsys(_Update(membrane), _output, states=STATES, inputs=["phi"],
+                         outputs=STATES, name=name or "membrane")
