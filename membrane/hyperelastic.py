@@ -105,8 +105,49 @@ class Material(abc.ABC):
 
     @classmethod
     @abc.abstractmethod
+    def _fields(cls, values: dict[str, Any]) -> dict[str, Any]:
+        """Dataclass field values from a full :attr:`parameters` dict (not validated)."""
+
+    @classmethod
     def _from_parameters(cls, values: dict[str, float], strict: bool) -> Material:
-        """Build an instance from a full :attr:`parameters` dict."""
+        return cls(**cls._fields(values), strict=strict)
+
+    def parametric_energy(self, lam1: Any, lam2: Any, parameters: dict[str, Any]) -> Any:
+        """Energy with some coefficients replaced by (possibly symbolic casadi) values.
+
+        For fitting with casadi: the coefficients can be SX/MX symbols, so that
+        residuals and their exact gradients with respect to the parameters come
+        from AD.  No validation is done on the replaced values.
+
+        Parameters
+        ----------
+        lam1, lam2 : float or casadi SX/MX
+            In-plane principal stretches.
+        parameters : dict
+            Values by the names of :attr:`parameters` (unknown names raise ``TypeError``).
+
+        Examples
+        --------
+        >>> import casadi as ca, membrane as m
+        >>> jm = ca.SX.sym("Jm")
+        >>> e = m.Gent().parametric_energy(2.0, 2.0, {"Jm": jm})
+        >>> round(float(ca.Function("e", [jm], [e])(138.8)), 6) == round(
+        ...     float(m.Gent(Jm=138.8).strain_energy(2.0)), 6)
+        True
+        """
+        current: dict[str, Any] = dict(self.parameters)
+        unknown = sorted(set(parameters) - set(current))
+        if unknown:
+            raise TypeError(
+                f"{type(self).__name__}.parametric_energy: unknown parameter(s) {unknown}; "
+                f"valid names are {sorted(current)}"
+            )
+        current.update(parameters)
+        clone = object.__new__(type(self))
+        clone.__dict__.update({k: v for k, v in self.__dict__.items() if k != "_functions"})
+        for name, value in self._fields(current).items():
+            object.__setattr__(clone, name, value)
+        return clone.energy(lam1, lam2)
 
     # --------------------------------------------------------------- validation
     def __post_init__(self) -> None:

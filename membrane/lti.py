@@ -77,6 +77,18 @@ def natural_frequency(membrane: CircularMembrane, equilibrium: Equilibrium) -> f
     ``k = 2 d2u/dlam2 - 12 phi^2 lam^2`` is the linearised stiffness; 0 at a
     fold, NaN on the unstable branch.
 
+    Parameters
+    ----------
+    membrane : CircularMembrane
+        The actuator.
+    equilibrium : Equilibrium
+        The equilibrium (stretch and voltage are used).
+
+    Returns
+    -------
+    float
+        ``sqrt(k/m)`` with ``m = 1 + (2/3) eta^2 lam^-6``.
+
     Examples
     --------
     >>> import membrane as m

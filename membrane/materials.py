@@ -64,8 +64,8 @@ class _Simple(Material):
         }
 
     @classmethod
-    def _from_parameters(cls, values: dict[str, float], strict: bool) -> Material:
-        return cls(**values, strict=strict)
+    def _fields(cls, values: dict[str, Any]) -> dict[str, Any]:
+        return dict(values)
 
     def _validate(self) -> None:
         for f in dataclasses.fields(self):

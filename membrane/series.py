@@ -58,7 +58,7 @@ def _match(owner: str, name: str, values: tuple[float, ...], n_terms: int | None
         )
 
 
-def _indexed(params: dict[str, float], prefix: str) -> tuple[float, ...]:
+def _indexed(params: dict[str, Any], prefix: str) -> tuple[Any, ...]:
     n = len([k for k in params if k.startswith(prefix) and k[len(prefix):].isdigit()])
     return tuple(params[f"{prefix}{i + 1}"] for i in range(n))
 
@@ -114,8 +114,8 @@ class Yeoh(Material):
         return {f"xi{i + 1}": c for i, c in enumerate(self.xi)}
 
     @classmethod
-    def _from_parameters(cls, values: dict[str, float], strict: bool) -> Material:
-        return cls(_indexed(values, "xi"), strict=strict)
+    def _fields(cls, values: dict[str, Any]) -> dict[str, Any]:
+        return {"xi": _indexed(values, "xi")}
 
 
 @dataclass(frozen=True, init=False)
@@ -194,8 +194,8 @@ class Ogden(Material):
         return out
 
     @classmethod
-    def _from_parameters(cls, values: dict[str, float], strict: bool) -> Material:
-        return cls(_indexed(values, "mu"), _indexed(values, "alpha"), strict=strict)
+    def _fields(cls, values: dict[str, Any]) -> dict[str, Any]:
+        return {"mu": _indexed(values, "mu"), "alpha": _indexed(values, "alpha")}
 
 
 @dataclass(frozen=True, init=False)
@@ -274,8 +274,8 @@ class LopezPamies(Material):
         return out
 
     @classmethod
-    def _from_parameters(cls, values: dict[str, float], strict: bool) -> Material:
-        return cls(_indexed(values, "mu"), _indexed(values, "alpha"), strict=strict)
+    def _fields(cls, values: dict[str, Any]) -> dict[str, Any]:
+        return {"mu": _indexed(values, "mu"), "alpha": _indexed(values, "alpha")}
 
 
 #: Coefficients of the five-term series of the inverse Langevin function (Arruda-Boyce 1993).
@@ -329,5 +329,5 @@ class ArrudaBoyce(Material):
         return {"N": float(self.N)}
 
     @classmethod
-    def _from_parameters(cls, values: dict[str, float], strict: bool) -> Material:
-        return cls(N=values["N"], strict=strict)
+    def _fields(cls, values: dict[str, Any]) -> dict[str, Any]:
+        return {"N": values["N"]}

@@ -230,3 +230,18 @@ def test_plot():
     matplotlib.use("Agg")
     ax = m.Gent().plot()
     assert ax.get_xlabel().startswith("stretch")
+
+
+@pytest.mark.parametrize("mat", [mat for mat in ALL if mat.parameters], ids=repr)
+def test_parametric_energy_with_symbols(mat):
+    import casadi as ca
+
+    names = list(mat.parameters)
+    syms = {n: ca.SX.sym(n) for n in names}
+    lam = ca.SX.sym("lam")
+    e = mat.parametric_energy(lam, lam, syms)
+    du = ca.Function("du", [lam, ca.vertcat(*syms.values())], [ca.gradient(e, lam)])
+    values = np.array([mat.parameters[n] for n in names])
+    assert float(du(2.0, values)) == pytest.approx(mat.material_function(2.0), rel=1e-13)
+    with pytest.raises(TypeError, match="unknown parameter"):
+        mat.parametric_energy(lam, lam, {"nope": 1.0})
