@@ -122,10 +122,19 @@ class _System:
         r = F(x, p)
         jx, jp = ca.jacobian(r, x), ca.jacobian(r, p)
         self.jac = ca.Function("residual_jacobian", [x, p], [r, ca.horzcat(jx, jp)])
-        g = ca.vertcat(r, ca.mtimes(jx, v), ca.dot(c, v) - 1)
-        z = ca.vertcat(x, p, v)
-        self.moore_spence = ca.Function("moore_spence", [z, c], [g, ca.jacobian(g, z)])
+        self._symbols = (x, p, v, c, r, jx)
+        self._moore_spence: ca.Function | None = None
         self.n = n
+
+    @property
+    def moore_spence(self) -> ca.Function:
+        """Moore-Spence system and its Jacobian, built at the first fold (second derivatives)."""
+        if self._moore_spence is None:
+            x, p, v, c, r, jx = self._symbols
+            g = ca.vertcat(r, ca.mtimes(jx, v), ca.dot(c, v) - 1)
+            z = ca.vertcat(x, p, v)
+            self._moore_spence = ca.Function("moore_spence", [z, c], [g, ca.jacobian(g, z)])
+        return self._moore_spence
 
     def eval(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         r, j = self.jac(y[:-1], y[-1])

@@ -66,6 +66,19 @@ def _as_array(value: Any, name: str) -> np.ndarray:
     return arr
 
 
+def _mapped(functions: dict[str, Any], name: str, n: int) -> ca.Function:
+    """``functions[name]`` mapped over n columns (cached per size; implicit maps are slow)."""
+    if n == 1:
+        return functions[name]
+    cache = functions.setdefault("_maps", {})
+    key = (name, n)
+    if key not in cache:
+        if len(cache) > 32:
+            cache.clear()
+        cache[key] = functions[name].map(n)
+    return cache[key]
+
+
 def _show(arr: np.ndarray) -> str:
     if arr.ndim == 0:
         return repr(float(arr))
@@ -313,7 +326,7 @@ class Material(abc.ABC):
         flat = [np.broadcast_to(a, shape).reshape(1, -1) for a in args]
         if flat[0].size == 0:
             return [np.zeros(shape) for _ in range(self._functions[name].n_out())]
-        out = self._functions[name](*flat)
+        out = _mapped(self._functions, name, flat[0].size)(*flat)
         out = out if isinstance(out, (list, tuple)) else [out]
         res = [np.asarray(o, dtype=float).reshape(shape) for o in out]
         return [r if r.shape else float(r) for r in res]

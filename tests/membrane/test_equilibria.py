@@ -4,6 +4,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import membrane as m
 
@@ -109,3 +111,18 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="stretch_max"):
         m.equilibria(GENT, 0.1, stretch_max=0.5)
     assert np.isfinite(m.equilibria(GENT, 0.1, stretch_max=3.0)[0].stretch)
+
+
+@settings(max_examples=20, deadline=None)
+@given(chi=st.floats(0.0, 3.0), phi=st.floats(0.0, 0.8))
+def test_equilibria_count_matches_dense_sign_changes(chi, phi):
+    # property: no root is missed or duplicated (compared with a very fine scan of g - phi^2)
+    mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=chi)
+    eq = m.equilibria(mem, phi)
+    lam = np.linspace(1.0, mem.max_stretch * (1 - 1e-9), 50_001)
+    d = mem.phi_squared(lam) - phi**2
+    if np.min(np.abs(d)) < 1e-9:  # too close to a fold or an end point to count reliably
+        return
+    assert len(eq) == np.count_nonzero(np.diff(np.sign(d)))
+    for e in eq:
+        assert abs(mem.equilibrium_residual(e.stretch, phi)) < 1e-9 * (1 + e.stretch**3)
