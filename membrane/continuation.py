@@ -38,10 +38,11 @@ from typing import Literal
 
 import casadi as ca
 import numpy as np
+from tqdm.auto import tqdm
 
 __all__ = ["ContinuationFold", "ContinuationResult", "StopReason", "continuation"]
 
-StopReason = Literal["p_bounds", "x_bounds", "max_steps", "step_min", "newton"]
+StopReason = Literal["p_bounds", "x_bounds", "stop", "max_steps", "step_min", "newton"]
 
 
 @dataclass(frozen=True)
@@ -220,6 +221,8 @@ def continuation(
     max_newton: int = 8,
     max_angle: float = 0.5,
     locate_folds: bool = True,
+    stop: Callable[[np.ndarray, float], bool] | None = None,
+    progress: bool | None = None,
 ) -> ContinuationResult:
     """Follow the solution curve of ``F(x, p) = 0`` by pseudo-arclength continuation.
 
@@ -253,6 +256,11 @@ def continuation(
         Largest angle (rad) between consecutive tangents of an accepted step.
     locate_folds : bool
         Locate each detected fold by the Moore-Spence system.
+    stop : callable, optional
+        ``stop(x, p) -> bool``; the run ends after the first accepted point
+        where it returns True (reason ``"stop"``).
+    progress : bool, optional
+        Show a tqdm counter of accepted steps (default: only on a terminal).
 
     Returns
     -------
@@ -303,6 +311,8 @@ def continuation(
     h = step
     reason: StopReason = "max_steps"
     cos_max = math.cos(max_angle)
+    bar = tqdm(desc="continuation", unit="step", leave=False,
+               disable=None if progress is None else not progress)
     while len(ys) <= max_steps:
         y_pred = y + h * t
         y_new, iters = _newton(system, y_pred.copy(), t, y_pred, tol, max_newton)
@@ -322,6 +332,7 @@ def continuation(
         y, t = y_new, t_new
         ys.append(y)
         ts.append(t)
+        bar.update()
         if iters <= 2:
             h = min(step_max, 1.6 * h)
         elif iters >= 5:
@@ -332,6 +343,10 @@ def continuation(
         if np.any(y[:-1] < lo) or np.any(y[:-1] > hi):
             reason = "x_bounds"
             break
+        if stop is not None and stop(y[:-1].copy(), float(y[-1])):
+            reason = "stop"
+            break
+    bar.close()
     ya, ta = np.array(ys), np.array(ts)
     stable = None
     if stability is not None:

@@ -71,3 +71,11 @@ def test_bad_input():
     G = ca.Function("G", [x, p], [x**2 + p**2 + 1])  # no real solution
     with pytest.raises(ValueError, match="Newton did not converge"):
         continuation(G, [0.5], 0.0)
+
+
+def test_stop_callback():
+    res = continuation(s_curve(), [-2.0], -6.0, p_bounds=(-6, 6),
+                       stop=lambda x, p: x[0] > 0.0)
+    assert res.reason == "stop"
+    assert res.x[-1, 0] > 0 and np.all(res.x[:-1, 0] <= 0)
+    assert len(res.folds) == 1  # only the fold at x = -1/sqrt 3 lies before x > 0
