@@ -1,0 +1,64 @@
+"""membrane: circular dielectric elastomer membrane actuators (Chapter 5).
+
+Hyperelastic materials in casadi, the nondimensional actuator of Eq. 5.7,
+equilibria, folds (snap-through and snap-back), path following, dynamics and
+python-control export.  Import from the package: ``import membrane as m``.
+"""
+
+# --- membrane core (issue 5) ---
+from .actuator import VHB4910, CircularMembrane, Elastomer, MembraneScales
+from .continuation import ContinuationFold, ContinuationResult, continuation
+from .equilibria import Equilibrium, Fold, equilibria, folds
+from .lti import linearize, natural_frequency, to_nlsys
+from .materials import (
+    ArrudaBoyce,
+    Gent,
+    GentGent,
+    GentThomas,
+    LopezPamies,
+    Material,
+    MooneyRivlin,
+    NeoHookean,
+    Ogden,
+    Yeoh,
+    invariants,
+)
+from .paths import Cusp, EquilibriumPath, FoldCurve, fold_curve, trace
+from .simulate import SimulationResult, dynamic_snap_through, simulate
+
+__all__ = [
+    "VHB4910",
+    "CircularMembrane",
+    "Elastomer",
+    "Equilibrium",
+    "ContinuationFold",
+    "ContinuationResult",
+    "Cusp",
+    "EquilibriumPath",
+    "Fold",
+    "FoldCurve",
+    "SimulationResult",
+    "continuation",
+    "dynamic_snap_through",
+    "linearize",
+    "natural_frequency",
+    "simulate",
+    "to_nlsys",
+    "fold_curve",
+    "trace",
+    "MembraneScales",
+    "equilibria",
+    "folds",
+    "ArrudaBoyce",
+    "Gent",
+    "GentGent",
+    "GentThomas",
+    "LopezPamies",
+    "Material",
+    "MooneyRivlin",
+    "NeoHookean",
+    "Ogden",
+    "Yeoh",
+    "invariants",
+]
+# --- end membrane core ---
