@@ -44,3 +44,26 @@ __all__ = [
     "invariants",
 ]
 # --- end membrane core ---
+
+# --- membrane hybrid actuator (issue 4) ---
+from .hybrid import HybridMembrane  # noqa: E402
+from .hybrid_bvp import Annulus, AnnulusFailure  # noqa: E402
+from .hybrid_results import (  # noqa: E402
+    HybridBranch,
+    HybridPoint,
+    HybridProfile,
+    hybrid_plot,
+    hybrid_profile_plot,
+)
+
+__all__ += [
+    "Annulus",
+    "AnnulusFailure",
+    "HybridBranch",
+    "HybridMembrane",
+    "HybridPoint",
+    "HybridProfile",
+    "hybrid_plot",
+    "hybrid_profile_plot",
+]
+# --- end membrane hybrid actuator ---
