@@ -277,10 +277,14 @@ class HybridMembrane:
 
     # ------------------------------------------------------------- queries
     def _limit(self) -> HybridPoint:
+        """End of the stable taut branch: fold, wrinkling onset or last admissible point."""
         b = self.branch()
         cands = [p for p in (b.fold, b.wrinkling) if p is not None]
         if not cands:
-            raise ValueError("HybridMembrane: the branch has neither a fold nor a wrinkling onset")
+            i = int(np.flatnonzero(b.valid)[-1])
+            return HybridPoint(float(b.stretch[i]), float(b.phi[i]), float(b.voltage[i]), True,
+                               True, float(b.interface_radial_stretch[i]),
+                               float(b.ring_radial_stretch[i]), float(b.interface_force[i]))
         return min(cands, key=lambda p: p.stretch)
 
     def active_stretch(self, voltage: float) -> float:
@@ -318,16 +322,19 @@ class HybridMembrane:
         v = float(voltage)
         if not (math.isfinite(v) and v >= 0):
             raise ValueError(f"HybridMembrane: voltage must be finite and >= 0 V, got {voltage!r}")
-        end, fold = self._limit(), self.fold()
+        end, b = self._limit(), self.branch()
         if v > end.voltage:
+            fold = b.fold
+            where = ("no fold on the computed branch" if fold is None else
+                     f"the fold (snap-through) is at {fold.voltage:.6g} V, active stretch "
+                     f"{fold.stretch:.4f}")
             why = "" if end is fold else (
                 f"; membrane tension is lost (wrinkling) first, at {end.voltage:.6g} V "
-                f"(stretch {end.stretch:.4f})")
+                f"(stretch {end.stretch:.4f})" if end is b.wrinkling else
+                f"; the admissible branch ends at {end.voltage:.6g} V (stretch {end.stretch:.4f})")
             raise ValueError(
                 f"HybridMembrane: voltage {v:.6g} V is above the end of the stable taut branch; "
-                f"the fold (snap-through) is at {fold.voltage:.6g} V, active stretch "
-                f"{fold.stretch:.4f}{why}")
-        b = self.branch()
+                f"{where}{why}")
         keep = b.stretch <= end.stretch
         phi_t = v / self.voltage_scale
         lam_s, q_s = b.stretch[keep], b.interface_radial_stretch[keep]
