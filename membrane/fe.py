@@ -207,7 +207,7 @@ def fe_voltage_sweep(
     bulk: float | None = None, shear_modulus: float = VHB4910.shear_modulus,
     permittivity: float = VHB4910.permittivity, thickness: float = 1e-3,
     active_radius: float = 12.7e-3, ring_radius: float = 60.96e-3,
-    elements: tuple[int, int, int] = (12, 40, 2), max_cuts: int = 6,
+    elements: tuple[int, int, int] = (12, 40, 2), max_cuts: int = 6, max_step: float = 500.0,
 ) -> FEResult:
     """Step the voltage with Newton and step control on the felupe model.
 
@@ -231,6 +231,10 @@ def fe_voltage_sweep(
         interface; 0 for single) and through the half thickness.
     max_cuts : int
         Halvings of a voltage increment before the sweep stops.
+    max_step : float
+        Largest voltage increment (V).  A Newton step that changes the active
+        stretch by more than 5 % is rejected and cut as well, so the sweep
+        never jumps to another equilibrium branch (it stops at the fold).
 
     Returns
     -------
@@ -258,6 +262,8 @@ def fe_voltage_sweep(
     kappa = INCOMPRESSIBLE_BULK if bulk is None else float(bulk)
     if not (math.isfinite(kappa) and kappa > 0):
         raise ValueError(f"membrane.fe: bulk must be > 0 (over mu), got {bulk!r}")
+    if not (isinstance(max_step, (int, float)) and max_step > 0):
+        raise ValueError(f"membrane.fe: max_step must be > 0 V, got {max_step!r}")
     volts = np.asarray(voltages, dtype=float)
     if volts.ndim != 1 or volts.size == 0 or not np.all(np.isfinite(volts)) or np.any(
             volts < 0) or np.any(np.diff(volts) < 0):
@@ -302,17 +308,20 @@ def fe_voltage_sweep(
     i_top = int(np.argmin(np.abs(pts[:, 1]) + np.abs(pts[:, 0] - half)))
     done_v, lam, lz = [], [], []
     failed = None
-    v_old = 0.0
+    v_old = -1.0  # forces one Newton solve at the first voltage (equilibrates the start)
     for v in volts:
-        dv, cuts, v_cur = v - v_old, 0, v_old
-        while v_cur < v:
-            trial = min(v_cur + dv, v)
+        dv, cuts, v_cur = min(v - max(v_old, 0.0), max_step), 0, v_old
+        while v_cur < v or v_cur < 0:
+            trial = min(max(v_cur, 0.0) + dv, v)
             saved = field[0].values.copy()
             umat.phi2 = _phi2(trial, shear_modulus, permittivity, thickness)
             try:
                 res = fem.newtonraphson(field, items=items, dof1=dof1, dof0=dof0, ext0=ext0,
                                         verbose=0, tol=1e-8, maxiter=25, check=check)
                 ok = bool(getattr(res, "success", True))
+                lam_new = 1 + field[0].values[i_edge, 1] / r1
+                lam_old = 1 + saved[i_edge, 1] / r1
+                ok = ok and abs(lam_new - lam_old) < 0.05 * lam_old
             except Exception:  # felupe raises NewtonConvergenceError (or NaN) on failure
                 ok = False
             if ok:
@@ -386,7 +395,7 @@ def fe_annulus_force(
         inner_u.update((prestretch - 1 + t * (active_stretch - prestretch)) * r1)
         ext0 = fem.dof.apply(field, bounds, dof0)
         fem.newtonraphson(field, items=[body], dof1=dof1, dof0=dof0, ext0=ext0, verbose=0,
-                          tol=1e-9, maxiter=30, check=check)
+                          tol=1e-8, maxiter=40, check=check)
     r = np.asarray(body.assemble.vector(field).todense()).reshape(-1, 2)
     inner = np.flatnonzero(np.isclose(pts[:, 1], r1))
     force = -2 * r[inner, 1].sum()  # both halves; the reaction pulls the edge inwards

@@ -302,9 +302,9 @@ class HybridMembrane:
         >>> import membrane as m
         >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=1.2)
         >>> round(h.active_stretch(voltage=5000.0), 2)  # Sec. 5.7.2 FE: 1.22
-        1.23
+        1.22
         """
-        return self.profile(voltage).stretch
+        return float(self.profile(voltage).stretch)
 
     def profile(self, voltage: float) -> HybridProfile:
         """Profiles lam_r(R), lam_t(R), lam_z(R) on the stable taut branch at ``voltage`` (V).
@@ -313,7 +313,7 @@ class HybridMembrane:
         --------
         >>> import membrane as m
         >>> p = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0).profile(voltage=6500.0)
-        >>> round(p.lam_r[-1], 2), round(p.lam_z[0], 2)  # Sec. 5.7.2 FE: 1.91, 0.12
+        >>> round(float(p.lam_r[-1]), 2), round(float(p.lam_z[0]), 2)  # Sec. 5.7.2: 1.91, 0.12
         (1.92, 0.12)
         """
         if isinstance(voltage, bool) or not isinstance(voltage, (int, float, np.floating,
