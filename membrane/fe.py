@@ -207,7 +207,7 @@ def fe_voltage_sweep(
     bulk: float | None = None, shear_modulus: float = VHB4910.shear_modulus,
     permittivity: float = VHB4910.permittivity, thickness: float = 1e-3,
     active_radius: float = 12.7e-3, ring_radius: float = 60.96e-3,
-    elements: tuple[int, int, int] = (12, 40, 2), max_cuts: int = 6, max_step: float = 500.0,
+    elements: tuple[int, int, int] = (24, 80, 2), max_cuts: int = 6, max_step: float = 500.0,
 ) -> FEResult:
     """Step the voltage with Newton and step control on the felupe model.
 

@@ -336,18 +336,28 @@ class HybridMembrane:
                 f"HybridMembrane: voltage {v:.6g} V is above the end of the stable taut branch; "
                 f"{where}{why}")
         keep = b.stretch <= end.stretch
-        phi_t = v / self.voltage_scale
+        phi2_t = (v / self.voltage_scale) ** 2
         lam_s, q_s = b.stretch[keep], b.interface_radial_stretch[keep]
-        if v == 0:
-            lam = self.prestretch
-        else:
-            def g(x: float) -> float:
-                return self._solve(x, float(np.interp(x, lam_s, q_s)))[1] - phi_t**2
-            lo = lam_s[0]
-            hi = end.stretch
-            lam = lo if g(lo) >= 0 else hi if g(hi) <= 0 else brentq(g, lo, hi, xtol=1e-13)
-        q, phi2, dphi2, _ = self._solve(lam, float(np.interp(lam, lam_s, q_s)))
-        return self._make_profile(lam, q, phi2, dphi2)
+        phi2_s = b.phi[keep] ** 2
+        lo, hi = float(lam_s[0]), float(end.stretch)
+        lam = float(np.interp(phi2_t, phi2_s, lam_s))  # phi^2 increases on the stable branch
+        q0 = float(np.interp(lam, lam_s, q_s))
+        sol = self._solve(lam, q0)
+        for _ in range(50):  # safeguarded Newton on phi^2(lam) = phi2_t, bracket [lo, hi]
+            res = sol[1] - phi2_t
+            if abs(res) <= 1e-11 * max(phi2_t, 1e-2):
+                break
+            lo, hi = (lam, hi) if res < 0 else (lo, lam)
+            step = -res / sol[2] if sol[2] > 0 else math.inf
+            lam_new = lam + step
+            if not lo < lam_new < hi:
+                lam_new = 0.5 * (lo + hi)
+            if hi - lo < 1e-14:
+                break
+            lam = lam_new
+            sol = self._solve(lam, sol[0] + sol[3] * step if math.isfinite(step) else
+                              float(np.interp(lam, lam_s, q_s)))
+        return self._make_profile(lam, *sol[:3])
 
     def _make_profile(self, lam: float, q: float, phi2: float, dphi2: float) -> HybridProfile:
         arr = self._profile_arrays(lam, q)

@@ -133,7 +133,7 @@ class Annulus:
         return yf, jac
 
     def shoot(self, lam_a: float, prestretch: float, q0: float,
-              tol: float = 1e-13) -> tuple[float, float]:
+              tol: float = 1e-12) -> tuple[float, float]:
         """Interface radial stretch ``q = lam_r(R1+)`` with ``lam_t(R2) = prestretch``, by shooting.
 
         Damped Newton on ``lam_t(L; lam_a, q) - prestretch`` with the CVODES
@@ -164,7 +164,9 @@ class Annulus:
                 if trial is not None and abs(trial[0][0] - prestretch) < abs(g) * (1 + 1e-9):
                     break
                 dq *= 0.5
-            else:
+            else:  # no decrease: accept at the integrator's noise floor, else fail
+                if abs(g) <= 1e-10 * max(1.0, prestretch):
+                    return q, float(-cur[1][0, 0] / cur[1][0, 1])
                 break
             q, cur = q + dq, trial
         raise AnnulusFailure(
