@@ -7,7 +7,9 @@ python-control export.  Import from the package: ``import membrane as m``.
 
 # --- membrane core (issue 5) ---
 from .actuator import VHB4910, CircularMembrane, Elastomer, MembraneScales
+from .continuation import ContinuationFold, ContinuationResult, continuation
 from .equilibria import Equilibrium, Fold, equilibria, folds
+from .lti import linearize, natural_frequency, to_nlsys
 from .materials import (
     ArrudaBoyce,
     Gent,
@@ -21,13 +23,29 @@ from .materials import (
     Yeoh,
     invariants,
 )
+from .paths import Cusp, EquilibriumPath, FoldCurve, fold_curve, trace
+from .simulate import SimulationResult, dynamic_snap_through, simulate
 
 __all__ = [
     "VHB4910",
     "CircularMembrane",
     "Elastomer",
     "Equilibrium",
+    "ContinuationFold",
+    "ContinuationResult",
+    "Cusp",
+    "EquilibriumPath",
     "Fold",
+    "FoldCurve",
+    "SimulationResult",
+    "continuation",
+    "dynamic_snap_through",
+    "linearize",
+    "natural_frequency",
+    "simulate",
+    "to_nlsys",
+    "fold_curve",
+    "trace",
     "MembraneScales",
     "equilibria",
     "folds",
