@@ -28,10 +28,12 @@ from __future__ import annotations
 
 import functools
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
+from scipy.sparse.linalg import MatrixRankWarning
 
 from .actuator import VHB4910
 
@@ -316,8 +318,11 @@ def fe_voltage_sweep(
             saved = field[0].values.copy()
             umat.phi2 = _phi2(trial, shear_modulus, permittivity, thickness)
             try:
-                res = fem.newtonraphson(field, items=items, dof1=dof1, dof0=dof0, ext0=ext0,
-                                        verbose=0, tol=1e-8, maxiter=25, check=check)
+                with warnings.catch_warnings():  # a singular trial step is cut, not reported
+                    warnings.simplefilter("ignore", MatrixRankWarning)
+                    res = fem.newtonraphson(field, items=items, dof1=dof1, dof0=dof0,
+                                            ext0=ext0, verbose=0, tol=1e-8, maxiter=25,
+                                            check=check)
                 ok = bool(getattr(res, "success", True))
                 lam_new = 1 + field[0].values[i_edge, 1] / r1
                 lam_old = 1 + saved[i_edge, 1] / r1
