@@ -112,6 +112,21 @@ class HybridMembrane:
                       ring_radius: float = 60.96e-3) -> HybridMembrane:
         """Build from SI data: mu (Pa), eps (F/m), H0 (m), radii after pre-stretch (m).
 
+        Parameters
+        ----------
+        material : membrane.Material
+            Incompressible material (e.g. ``m.VHB4910.material``).
+        prestretch : float
+            Equibiaxial pre-stretch held by the ring (> 1).
+        shear_modulus : float
+            mu (Pa).
+        permittivity : float
+            Absolute permittivity eps (F/m), e.g. ``m.VHB4910.permittivity``.
+        thickness : float
+            Undeformed thickness H0 (m).
+        active_radius, ring_radius : float
+            Electrode and ring radii after pre-stretch (m); Sec. 5.5.2: 12.7 and 60.96 mm.
+
         Examples
         --------
         >>> import membrane as m
@@ -259,6 +274,12 @@ class HybridMembrane:
     def fold(self) -> HybridPoint:
         """The snap-through point: voltage maximum of the branch, ``.voltage`` (V), ``.stretch``.
 
+        Returns
+        -------
+        HybridPoint
+            ``taut`` tells whether membrane theory still holds there (for
+            pre-stretch 1.2 the wrinkling onset comes first).
+
         Examples
         --------
         >>> import membrane as m
@@ -272,7 +293,21 @@ class HybridMembrane:
         return b.fold
 
     def wrinkling(self) -> HybridPoint | None:
-        """First loss of tension on the branch (wrinkling onset), or None if never."""
+        """First loss of tension on the branch (wrinkling onset), or None if never.
+
+        Returns
+        -------
+        HybridPoint or None
+            The point where the smallest principal stress (at the interface,
+            radial) reaches zero; ``interface_force`` is then 0.
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> w = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=1.2).wrinkling()
+        >>> round(w.voltage / 1e3, 2), round(w.stretch, 3)
+        (12.56, 1.691)
+        """
         return self.branch().wrinkling
 
     # ------------------------------------------------------------- queries
@@ -289,6 +324,11 @@ class HybridMembrane:
 
     def active_stretch(self, voltage: float) -> float:
         """Active stretch on the stable, taut branch at ``voltage`` (V), by inversion.
+
+        Parameters
+        ----------
+        voltage : float
+            Applied voltage (V), >= 0.
 
         Raises
         ------
@@ -308,6 +348,16 @@ class HybridMembrane:
 
     def profile(self, voltage: float) -> HybridProfile:
         """Profiles lam_r(R), lam_t(R), lam_z(R) on the stable taut branch at ``voltage`` (V).
+
+        Parameters
+        ----------
+        voltage : float
+            Applied voltage (V), >= 0, up to the end of the stable taut branch.
+
+        Returns
+        -------
+        HybridProfile
+            Radii 0 to R2 (undeformed, m), stretches and nominal stresses over mu.
 
         Examples
         --------

@@ -230,3 +230,22 @@ def test_results_pickle_and_plot(h2):
     assert p.plot().get_ylabel() == "stretch (-)"
     assert b.lam_r.shape == (b.stretch.size, b.radius.size)
     assert math.isclose(b.lam_z[0, 0], 0.25, rel_tol=1e-10)
+
+
+def test_lockup_guard_stops_branch_admissibly():
+    mat = m.Gent(Jm=12.0)  # lock-up (equibiaxial stretch ~2.6) reached inside the annulus
+    b = m.HybridMembrane(mat, 2.0).branch()
+    mat.check_stretch(b.lam_r, b.lam_t)  # every returned state is before the lock-up
+    assert np.all(b.lam_r > 0) and b.stretch.max() < mat.max_stretch
+
+
+def test_shooting_rejects_nonpositive_radial_stretch():
+    an = m.Annulus(GENT, 4.8)
+    with pytest.raises(m.AnnulusFailure, match="not admissible"):
+        an.shoot(2.5, 2.0, -0.1)
+
+
+def test_membrane_pickles(h2):
+    h = pickle.loads(pickle.dumps(h2))
+    assert h.active_stretch(voltage=4e3) == pytest.approx(h2.active_stretch(voltage=4e3),
+                                                          abs=1e-12)
