@@ -142,6 +142,16 @@ class FEResult:
 def fe_plot(result: FEResult, ax: Any = None) -> Any:
     """Voltage (kV) against active stretch of an FE sweep (Fig. 5.9 / 5.16 markers).
 
+    Parameters
+    ----------
+    result : FEResult
+    ax : matplotlib Axes, optional
+        Axes to draw into (a new figure if None).
+
+    Returns
+    -------
+    matplotlib Axes
+
     Examples
     --------
     >>> import membrane as m
@@ -360,6 +370,29 @@ def fe_annulus_force(
     The annulus alone: inner edge displaced to ``active_stretch * R1`` (axial
     displacement free), ring fixed at ``prestretch * R2``.  Compare with the
     membrane BVP's ``HybridPoint.interface_force``.
+
+    Parameters
+    ----------
+    material : membrane.Gent or membrane.NeoHookean
+    active_stretch : float
+        Hoop stretch imposed at the inner edge.
+    prestretch : float
+        Ring stretch.
+    bulk : float or None
+        Bulk modulus over mu (None: 1e5, effectively incompressible).
+    shear_modulus, thickness : float
+        mu (Pa) and undeformed H0 (m).
+    active_radius, ring_radius : float
+        Radii after pre-stretch (m).
+    elements : (int, int)
+        Radial elements (graded towards the inner edge) and half-thickness elements.
+    ramp : int
+        Load steps for the inner displacement.
+
+    Returns
+    -------
+    float
+        Radial force (N), positive in tension.
 
     Examples
     --------

@@ -198,6 +198,17 @@ def hybrid_plot(branch: HybridBranch, ax: Any = None) -> Any:
     Stable taut points solid, unstable dashed, non-taut (membrane theory invalid)
     dotted; fold and wrinkling onset marked.
 
+    Parameters
+    ----------
+    branch : HybridBranch
+        Result of ``HybridMembrane.branch()``.
+    ax : matplotlib Axes, optional
+        Axes to draw into (a new figure if None).
+
+    Returns
+    -------
+    matplotlib Axes
+
     Examples
     --------
     >>> import membrane as m
@@ -237,6 +248,17 @@ def hybrid_plot(branch: HybridBranch, ax: Any = None) -> Any:
 
 def hybrid_profile_plot(profiles: list[HybridProfile], ax: Any = None) -> Any:
     """lam_r (solid), lam_t (dashed), lam_z (dotted) against undeformed R (mm) (Fig. 5.14).
+
+    Parameters
+    ----------
+    profiles : list of HybridProfile
+        Profiles to draw, one colour each.
+    ax : matplotlib Axes, optional
+        Axes to draw into (a new figure if None).
+
+    Returns
+    -------
+    matplotlib Axes
 
     Examples
     --------

@@ -249,3 +249,26 @@ def test_membrane_pickles(h2):
     h = pickle.loads(pickle.dumps(h2))
     assert h.active_stretch(voltage=4e3) == pytest.approx(h2.active_stretch(voltage=4e3),
                                                           abs=1e-12)
+
+
+@pytest.mark.parametrize("fn", [m.hybrid_plot, m.hybrid_profile_plot, m.HybridMembrane.branch,
+                                m.HybridMembrane.active_stretch, m.HybridMembrane.profile,
+                                m.HybridMembrane.from_physical])
+def test_public_docstrings_document_parameters(fn):
+    import inspect
+
+    doc = inspect.getdoc(fn)
+    assert doc and "Examples" in doc
+    for name in inspect.signature(fn).parameters:
+        if name not in ("self", "cls"):
+            assert name in doc, f"{fn.__name__}: {name!r} undocumented"
+
+
+def test_unknown_keywords_raise():
+    with pytest.raises(TypeError):
+        m.HybridMembrane(GENT, 2.0, voltage=1.0)
+    with pytest.raises(TypeError):
+        m.HybridMembrane.from_physical(GENT, prestretch=2.0, shear_modulus=1.0,
+                                       permittivity=1.0, thickness=1e-3, density=590.0)
+    with pytest.raises(TypeError):
+        m.HybridMembrane(GENT, 2.0).active_stretch(voltage=1e3, branch="unstable")
