@@ -88,8 +88,8 @@ def _figure_516(hyb: dict, fe: dict, out: pathlib.Path) -> None:
         lam_x, v_x = EXPERIMENT[pre]
         ax.plot(lam_x, v_x, "go", label="experiment, largest point (Sec. 5.7.2)")
         ax.set_xlim(pre * 0.97, 1.1 * max(hyb[pre].fold().stretch, hyb[pre].wrinkling().stretch))
-        ax.set_ylim(0, 1.1 * max(v_x, hyb[pre].fold().voltage / 1e3))
-        ax.legend(fontsize="x-small", loc="lower right")
+        ax.set_ylim(0, 1.45 * max(v_x, hyb[pre].fold().voltage / 1e3))
+        ax.legend(fontsize="x-small", loc="upper right", ncol=2)
     fig.suptitle("Fig. 5.16 style: hybrid membrane BVP vs single-active model, felupe, experiment")
     fig.tight_layout()
     fig.savefig(out / "hybrid_fig5_16.png", dpi=120)
