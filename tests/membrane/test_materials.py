@@ -69,7 +69,9 @@ def test_small_strain_limit_is_neo_hookean(mat):
     assert mat.shear_ratio == pytest.approx(1.0, rel=1e-10)
 
 
-@pytest.mark.parametrize(("mat", "reference"), REFERENCE, ids=[type(mat).__name__ for mat, _ in REFERENCE])
+@pytest.mark.parametrize(
+    ("mat", "reference"), REFERENCE, ids=[type(mat).__name__ for mat, _ in REFERENCE]
+)
 def test_ad_against_errata_formulas(mat, reference):
     lam = LAM[LAM < 0.95 * mat.max_stretch]
     assert mat.material_function(lam) == pytest.approx(reference(lam), rel=1e-12, abs=1e-14)
