@@ -1,0 +1,189 @@
+"""Characteristic function of the closed-form symmetric solution (private).
+
+See :mod:`gyrorotor.closed_form` for the derivation.  Everything here is
+vectorised over arrays of frequencies and speeds.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as sla
+from scipy.optimize import brentq
+
+from .params import BeamTipBody
+
+__all__ = ["Coefficients", "coefficients", "pair_states", "scaled_det", "scan"]
+
+GRID_STEP = 0.02  # grid step in sqrt(frequency) or sqrt(speed)
+CHUNK = 200  # grid points per scan chunk
+LIMIT = 1e6  # give up scanning beyond this frequency / speed
+SWITCH = 2.0  # r2 at which D switches from expm to the decaying basis
+
+
+@dataclass(frozen=True)
+class Coefficients:
+    """Coefficients of the complex field equations at (w, W) (arrays broadcast)."""
+
+    s2: np.ndarray  # (w + Ws)^2
+    q: np.ndarray  # mu (w^2 - W^2)
+    J: np.ndarray  # tip-body moment coefficient
+    kinv: float  # 1 / (k13 kappa), 0 for kappa = inf
+    z1: np.ndarray  # smaller root of the characteristic quadratic
+    z2: np.ndarray  # larger root
+
+
+def coefficients(p: BeamTipBody, w: np.ndarray, W: np.ndarray, sign: float) -> Coefficients:
+    w = np.asarray(w, dtype=float)
+    W = np.asarray(W, dtype=float)
+    Ws = sign * W
+    s2 = (w + Ws) ** 2
+    q = p.mu * (w * w - W * W)
+    nu, nu33 = p.nu11, p.nu33
+    J = nu * w * w + (2 * nu - nu33) * w * Ws + (nu - nu33) * Ws * Ws
+    kinv = 0.0 if p.shear_rigid else 1.0 / (p.k13 * p.kappa)
+    b = q + s2 * kinv
+    c = s2 * (q * kinv - 1.0)
+    root = np.sqrt((q - s2 * kinv) ** 2 + 4.0 * s2)  # discriminant b^2 - 4c >= 0
+    # stable quadratic formula: the larger-magnitude root first
+    big = np.where(b >= 0, -(b + root) / 2, (-b + root) / 2)
+    safe = np.where(big == 0, 1.0, big)
+    small = np.where(big == 0, 0.0, c / safe)
+    z1 = np.minimum(big, small)
+    z2 = np.maximum(big, small)
+    return Coefficients(s2, q, J, kinv, z1, z2)
+
+
+def tip_rows(p: BeamTipBody, co: Coefficients) -> np.ndarray:
+    """Tip operator ``L`` (shape (..., 2, 4)) acting on ``Y(1) = [U, Theta, Theta', V]``."""
+    shape = np.broadcast(co.s2, co.J).shape
+    L = np.zeros(shape + (2, 4))
+    L[..., 0, 0] = -p.eta * co.s2
+    L[..., 0, 1] = -p.eta * p.d * co.s2
+    L[..., 0, 3] = 1.0
+    L[..., 1, 1] = -co.J
+    L[..., 1, 2] = 1.0
+    L[..., 1, 3] = -p.d
+    return L
+
+
+def det_expm(p: BeamTipBody, co: Coefficients) -> np.ndarray:
+    shape = np.broadcast(co.s2, co.q).shape
+    A = np.zeros(shape + (4, 4))
+    A[..., 0, 1] = 1.0
+    A[..., 0, 3] = co.kinv
+    A[..., 1, 2] = 1.0
+    A[..., 2, 1] = -co.q
+    A[..., 2, 3] = -1.0
+    A[..., 3, 0] = -co.s2
+    T = tip_rows(p, co) @ sla.expm(A)[..., :, 2:]
+    det = T[..., 0, 0] * T[..., 1, 1] - T[..., 0, 1] * T[..., 1, 0]
+    return det / np.cosh(np.sqrt(np.maximum(co.z2, 0.0)))
+
+
+def det_decaying(p: BeamTipBody, co: Coefficients) -> np.ndarray:
+    s2 = co.s2
+    beta = np.sqrt(-co.z1)
+    gam = np.sqrt(co.z2)
+    g1 = s2 * co.kinv / beta - beta
+    g2 = s2 * co.kinv / gam + gam
+    decay = np.exp(-gam)
+    one = np.ones_like(s2)
+    # states [U, Theta, Theta', V] of cos, sin, e^{gam (x-1)}, e^{-gam x}
+    cb, sb = np.cos(beta), np.sin(beta)
+    at1 = np.stack(
+        [
+            np.stack([cb, g1 * sb, g1 * beta * cb, -s2 / beta * sb], -1),
+            np.stack([sb, -g1 * cb, g1 * beta * sb, s2 / beta * cb], -1),
+            np.stack([one, g2, gam * g2, -s2 / gam], -1),
+            decay[..., None] * np.stack([one, -g2, gam * g2, s2 / gam], -1),
+        ],
+        -1,
+    )
+    zero = np.zeros_like(s2)
+    at0 = np.stack(  # e^{gam x} unscaled at x = 0
+        [
+            np.stack([one, zero, g1 * beta, zero], -1),
+            np.stack([zero, -g1, zero, s2 / beta], -1),
+            np.stack([one, g2, gam * g2, -s2 / gam], -1),
+            np.stack([one, -g2, gam * g2, s2 / gam], -1),
+        ],
+        -1,
+    )
+    M4 = np.empty(s2.shape + (4, 4))
+    M4[..., 0, :] = at0[..., 0, :]
+    M4[..., 1, :] = at0[..., 1, :]
+    M4[..., 0, 2] *= decay
+    M4[..., 1, 2] *= decay
+    M4[..., 2:, :] = tip_rows(p, co) @ at1
+    return 2.0 * np.linalg.det(M4) / (np.linalg.det(at0) * (1.0 + decay * decay))
+
+
+def scaled_det(p: BeamTipBody, w: np.ndarray, W: np.ndarray, sign: float) -> np.ndarray:
+    w, W = np.broadcast_arrays(np.asarray(w, dtype=float), np.asarray(W, dtype=float))
+    co = coefficients(p, w, W, sign)
+    out = np.empty(w.shape)
+    hyper = co.z2 >= SWITCH**2
+    for mask, fn in ((hyper, det_decaying), (~hyper, det_expm)):
+        if np.any(mask):
+            sub = coefficients(p, w[mask], W[mask], sign)
+            out[mask] = fn(p, sub)
+    return out
+
+
+def scan(fun: Callable[[np.ndarray], np.ndarray], count: int, what: str) -> np.ndarray:
+    """First ``count`` sign changes of ``fun(t^2)`` for t > 0, refined with brentq."""
+    roots: list[float] = []
+    t0 = 0.0
+    f0 = float(fun(np.array([0.0]))[0])
+    def scalar(v: float) -> float:
+        return float(fun(np.array([v]))[0])
+
+    while len(roots) < count:
+        t = t0 + GRID_STEP * np.arange(1, CHUNK + 1)
+        x = t * t
+        if x[0] > LIMIT:
+            raise RuntimeError(f"found only {len(roots)} of {count} {what} below {LIMIT:g}")
+        f = fun(x)
+        fa = np.concatenate(([f0], f[:-1]))
+        xa = np.concatenate(([t0 * t0], x[:-1]))
+        for i in np.flatnonzero(np.sign(fa) * np.sign(f) < 0):
+            roots.append(brentq(scalar, xa[i], x[i], xtol=1e-14, rtol=1e-15, maxiter=200))
+        for i in np.flatnonzero(f == 0):  # exact grid hits (rare)
+            roots.append(float(x[i]))
+        roots.sort()
+        t0, f0 = float(t[-1]), float(f[-1])
+    return np.array(roots[:count])
+
+
+def pair_states(co: Coefficients, z: float, x: np.ndarray) -> list[np.ndarray]:
+    """States ``[U, Theta, Theta', V]`` (shape (4, len(x))) of the pair (ch, sh) of root z.
+
+    ``ch, sh = cos, sin`` of ``sqrt(-z) x`` for z < 0 and ``cosh, sinh`` of
+    ``sqrt(z) x`` for z > 0; ``Theta`` follows from the first field equation.
+    """
+    s2, kinv = float(co.s2), co.kinv
+    if z == 0:
+        raise ValueError(
+            "the exponent r2 vanishes (transition between the trigonometric-hyperbolic and "
+            "trigonometric-trigonometric regimes); the representation of Eq. 3.10 degenerates"
+        )
+    x = np.asarray(x, dtype=float)
+    if z < 0:
+        r = math.sqrt(-z)
+        g = s2 * kinv / r - r
+        c, s = np.cos(r * x), np.sin(r * x)
+        return [
+            np.array([c, g * s, g * r * c, -s2 / r * s]),
+            np.array([s, -g * c, g * r * s, s2 / r * c]),
+        ]
+    r = math.sqrt(z)
+    g = s2 * kinv / r + r
+    c, s = np.cosh(r * x), np.sinh(r * x)
+    return [
+        np.array([c, g * s, g * r * c, -s2 / r * s]),
+        np.array([s, g * c, g * r * s, -s2 / r * c]),
+    ]
