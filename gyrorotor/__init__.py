@@ -33,6 +33,12 @@ from .modes import Modes, critical_speeds, modes
 from .plotting import modes_plot
 
 # --- end gyrorotor core ---
+# isort: split
+# --- gyrorotor verification (issue 3): closed form, finite elements ---
+from . import closed_form
+from .fem import FEModel, fem
+
+# --- end gyrorotor verification ---
 
 __all__ = [
     "ASYMMETRIC",
@@ -64,4 +70,8 @@ __all__ = [
     "orbit_ratio",
     "select_modes",
     "shear_energy_ratio",
+    # gyrorotor verification (issue 3)
+    "FEModel",
+    "closed_form",
+    "fem",
 ]

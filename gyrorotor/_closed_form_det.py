@@ -34,6 +34,7 @@ class Coefficients:
     kinv: float  # 1 / (k13 kappa), 0 for kappa = inf
     z1: np.ndarray  # smaller root of the characteristic quadratic
     z2: np.ndarray  # larger root
+    zs: np.ndarray  # smooth proxy of z2 for the normaliser
 
 
 def coefficients(p: BeamTipBody, w: np.ndarray, W: np.ndarray, sign: float) -> Coefficients:
@@ -54,7 +55,11 @@ def coefficients(p: BeamTipBody, w: np.ndarray, W: np.ndarray, sign: float) -> C
     small = np.where(big == 0, 0.0, c / safe)
     z1 = np.minimum(big, small)
     z2 = np.maximum(big, small)
-    return Coefficients(s2, q, J, kinv, z1, z2)
+    # zs = (-b + sqrt(b^2 - 4c + 1)) / 2 >= z2: smooth in (w, W) even where the
+    # discriminant vanishes (s = 0, q = 0), where z2 itself has a kink
+    rs = np.sqrt(root * root + 1.0)
+    zs = np.where(b > 0, (1.0 - 4.0 * c) / (2.0 * (b + rs)), (rs - b) / 2)
+    return Coefficients(s2, q, J, kinv, z1, z2, zs)
 
 
 def tip_rows(p: BeamTipBody, co: Coefficients) -> np.ndarray:
@@ -81,7 +86,15 @@ def det_expm(p: BeamTipBody, co: Coefficients) -> np.ndarray:
     A[..., 3, 0] = -co.s2
     T = tip_rows(p, co) @ sla.expm(A)[..., :, 2:]
     det = T[..., 0, 0] * T[..., 1, 1] - T[..., 0, 1] * T[..., 1, 0]
-    return det / np.cosh(np.sqrt(np.maximum(co.z2, 0.0)))
+    return det / normaliser(co.zs)
+
+
+def normaliser(z2: np.ndarray) -> np.ndarray:
+    """Positive C1 scale ``cosh(sqrt(z2))`` (z2 >= 0), ``1 / (1 - z2/2)`` (z2 < 0)."""
+    z2 = np.asarray(z2, dtype=float)
+    return np.where(
+        z2 >= 0, np.cosh(np.sqrt(np.maximum(z2, 0.0))), 1.0 / (1.0 - np.minimum(z2, 0.0) / 2)
+    )
 
 
 def det_decaying(p: BeamTipBody, co: Coefficients) -> np.ndarray:
@@ -119,7 +132,10 @@ def det_decaying(p: BeamTipBody, co: Coefficients) -> np.ndarray:
     M4[..., 0, 2] *= decay
     M4[..., 1, 2] *= decay
     M4[..., 2:, :] = tip_rows(p, co) @ at1
-    return 2.0 * np.linalg.det(M4) / (np.linalg.det(at0) * (1.0 + decay * decay))
+    # det T = det(M4) e^gam / det(at0); D = det T / cosh(sqrt(zs)), zs >= z2
+    root_s = np.sqrt(co.zs)
+    scale = 2.0 * np.exp(gam - root_s) / (1.0 + np.exp(-2.0 * root_s))
+    return np.linalg.det(M4) / np.linalg.det(at0) * scale
 
 
 def scaled_det(p: BeamTipBody, w: np.ndarray, W: np.ndarray, sign: float) -> np.ndarray:
@@ -139,6 +155,7 @@ def scan(fun: Callable[[np.ndarray], np.ndarray], count: int, what: str) -> np.n
     roots: list[float] = []
     t0 = 0.0
     f0 = float(fun(np.array([0.0]))[0])
+
     def scalar(v: float) -> float:
         return float(fun(np.array([v]))[0])
 

@@ -31,9 +31,11 @@ roots are real; ``z1 < 0 < z2`` (one trigonometric, one hyperbolic pair) for
 equations are ``Y' = A Y`` with ``A`` entire in ``w`` (and finite for
 ``kappa = inf``).  The clamped end leaves ``Y(0) = [0, 0, a, b]``; the tip
 conditions ``L Y(1) = 0`` give the 2x2 matrix ``T = L exp(A)[:, 2:]`` and the
-*scaled determinant* ``D(w) = det T / cosh(r2)`` (``r2 = sqrt(max(z2, 0))``).
-``D`` has exactly the eigenfrequencies as zeros, no poles, no spurious zeros
-and no overflow: for ``r2 < 2`` it is evaluated with the matrix exponential
+*scaled determinant* ``D(w) = det T / N``, where the positive normaliser
+``N = cosh(sqrt(zs))`` (``1 / (1 - zs/2)`` for ``zs < 0``) uses a smooth proxy
+``zs = (-b + sqrt(b^2 - 4c + 1)) / 2 >= z2`` of the growth exponent.
+``D`` is smooth, has exactly the eigenfrequencies as zeros, no poles, no
+spurious zeros and no overflow: for ``r2 < 2`` it is evaluated with the matrix exponential
 (growth below e^2, valid through the transition and at ``s = 0``); for
 ``r2 >= 2`` from the 4x4 boundary matrix in the decaying basis ``cos, sin,
 e^{r2 (x - 1)}, e^{-r2 x}`` (entries bounded by 1), divided by the same basis
@@ -147,8 +149,8 @@ def characteristic(
 ) -> np.ndarray:
     """Scaled characteristic function ``D(w, W)`` whose zeros are the eigenfrequencies.
 
-    ``D = det(L exp(A)[:, 2:]) / cosh(r2)`` (module docstring): finite for all
-    arguments, continuous in both, and zero exactly at natural frequencies
+    ``D = det(L exp(A)[:, 2:]) / N`` (module docstring): finite for all
+    arguments, smooth in both, and zero exactly at natural frequencies
     (``frequency`` > 0) or, with ``frequency = 0``, at critical speeds.
 
     Parameters
@@ -381,9 +383,7 @@ def mode_shape_plot(result: ModeShape, ax=None):
     ax.plot(x, result.Theta(x), "--", label="Theta (rad)")
     ax.set_xlabel("x = X3 / L")
     ax.set_ylabel("mode shape, C1 = 1")
-    ax.set_title(
-        f"{result.orbit} orbit, W = {result.speed:g}, w = {result.frequency:.4f}"
-    )
+    ax.set_title(f"{result.orbit} orbit, W = {result.speed:g}, w = {result.frequency:.4f}")
     ax.legend()
     return ax
 
@@ -442,9 +442,7 @@ def mode_shape(
                 f"frequency={frequency!r} is not a natural frequency of the {orbit} orbit at "
                 f"speed={speed!r} (no root within {delta:.3g}); use frequencies()"
             )
-        w = brentq(
-            lambda v: float(scaled_det(p, v, W, sign)), lo, hi, xtol=1e-14, rtol=1e-15
-        )
+        w = brentq(lambda v: float(scaled_det(p, v, W, sign)), lo, hi, xtol=1e-14, rtol=1e-15)
         ratio, c = _null_ratio(p, W, w, orbit)
     if abs(c[0]) < 1e-12 * np.abs(c).max():
         raise ValueError("C1 vanishes for this mode; the normalisation C1 = 1 is impossible")
