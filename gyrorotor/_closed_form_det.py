@@ -12,7 +12,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg as sla
-from scipy.optimize import brentq
 
 from .params import BeamTipBody
 
@@ -150,15 +149,57 @@ def scaled_det(p: BeamTipBody, w: np.ndarray, W: np.ndarray, sign: float) -> np.
     return out
 
 
+def refine(
+    fun: Callable[[np.ndarray], np.ndarray],
+    a: np.ndarray,
+    b: np.ndarray,
+    fa: np.ndarray,
+    fb: np.ndarray,
+) -> np.ndarray:
+    """Roots in the brackets [a, b] (sign change fa fb < 0), all refined at once.
+
+    Anderson-Bjorck regula falsi, vectorised over the brackets (one call of
+    ``fun`` per iteration for all of them), to a relative width of 4 eps;
+    every 16th step bisects, so the bracket always shrinks.
+    """
+    a, b, fa, fb = (np.array(v, dtype=float) for v in (a, b, fa, fb))
+    done = np.zeros(a.shape, dtype=bool)
+    exact = np.zeros(a.shape, dtype=bool)
+    root = np.zeros(a.shape)
+    eps = 4 * np.finfo(float).eps
+    for it in range(400):
+        done |= np.abs(b - a) <= eps * np.maximum(np.abs(a), np.abs(b))
+        if np.all(done):
+            break
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = b - fb * (b - a) / (fb - fa)
+        lo, hi = np.minimum(a, b), np.maximum(a, b)
+        ok = (c >= lo) & (c <= hi) & (it % 16 != 15)
+        c = np.where(ok, c, 0.5 * (a + b))
+        fc = fb.copy()
+        fc[~done] = fun(c[~done])
+        # exact zero, or a secant step below round-off: converged at c
+        hit = ((fc == 0) | (ok & (np.abs(c - b) <= eps * np.abs(c)))) & ~done
+        root[hit], exact[hit] = c[hit], True
+        done |= hit
+        live = ~done
+        same = np.sign(fc) == np.sign(fb)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            m = 1.0 - fc / fb
+        m = np.where(m > 0, m, 0.5)
+        # same sign as fb: keep a and scale fa (Anderson-Bjorck); else (a, b) <- (b, c)
+        a_new, fa_new = np.where(same, a, b), np.where(same, fa * m, fb)
+        a, fa = np.where(live, a_new, a), np.where(live, fa_new, fa)
+        b, fb = np.where(live, c, b), np.where(live, fc, fb)
+    best = np.where(np.abs(fb) <= np.abs(fa), b, a)
+    return np.where(exact, root, best)
+
+
 def scan(fun: Callable[[np.ndarray], np.ndarray], count: int, what: str) -> np.ndarray:
-    """First ``count`` sign changes of ``fun(t^2)`` for t > 0, refined with brentq."""
+    """First ``count`` sign changes of ``fun(t^2)`` for t > 0 (grid in t, then :func:`refine`)."""
     roots: list[float] = []
     t0 = 0.0
     f0 = float(fun(np.array([0.0]))[0])
-
-    def scalar(v: float) -> float:
-        return float(fun(np.array([v]))[0])
-
     while len(roots) < count:
         t = t0 + GRID_STEP * np.arange(1, CHUNK + 1)
         x = t * t
@@ -167,10 +208,10 @@ def scan(fun: Callable[[np.ndarray], np.ndarray], count: int, what: str) -> np.n
         f = fun(x)
         fa = np.concatenate(([f0], f[:-1]))
         xa = np.concatenate(([t0 * t0], x[:-1]))
-        for i in np.flatnonzero(np.sign(fa) * np.sign(f) < 0):
-            roots.append(brentq(scalar, xa[i], x[i], xtol=1e-14, rtol=1e-15, maxiter=200))
-        for i in np.flatnonzero(f == 0):  # exact grid hits (rare)
-            roots.append(float(x[i]))
+        change = np.flatnonzero(np.sign(fa) * np.sign(f) < 0)
+        if change.size:
+            roots += refine(fun, xa[change], x[change], fa[change], f[change]).tolist()
+        roots += x[f == 0].tolist()  # exact grid hits (rare)
         roots.sort()
         t0, f0 = float(t[-1]), float(f[-1])
     return np.array(roots[:count])
