@@ -9,8 +9,9 @@ The first six natural frequencies of the symmetric system at 200 speeds
   and with the dense ``eigenvalues`` (timed on every 10th speed and scaled
   by 10, since one dense 60-element solve takes about a second).
 
-Printed: CPU time (process_time, robust to load from other processes) per method (model construction included), the ratio to
-the closed form, and the accuracy against the closed form as the largest
+Printed: CPU time per method (``process_time``, robust to load from other
+processes; model construction included), the ratio to the closed form, and
+the accuracy against the closed form as the largest
 ``|w - w_exact| / max(w_exact, 1)`` (absolute near the critical speeds, where
 a frequency passes through zero).  Run:
 ``OMP_NUM_THREADS=1 PYTHONPATH=. python benchmarks/bench_verify.py``.
@@ -81,7 +82,7 @@ def main() -> None:
     exact = results["closed form"]
     scale = np.maximum(exact, 1.0)
     print(f"first {COUNT} frequencies at {SPEEDS.size} speeds W = 0 .. {SPEEDS[-1]:g}")
-    print(f"{'method':22s} {"CPU [s]":>9s} {'ratio':>7s} {'max error':>10s}")
+    print(f"{'method':22s} {'CPU [s]':>9s} {'ratio':>7s} {'max error':>10s}")
     for name, _ in candidates:
         rows = slice(None, None, DENSE_EVERY) if "dense" in name else slice(None)
         err = np.max(np.abs(results[name] - exact[rows]) / scale[rows])
