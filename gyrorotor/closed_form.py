@@ -81,6 +81,16 @@ Orbit = Literal["forward", "backward"]
 def require_symmetric(params: object) -> BeamTipBody:
     """Return ``params`` if the closed form applies, else raise.
 
+    Parameters
+    ----------
+    params : BeamTipBody
+        Parameters to check.
+
+    Returns
+    -------
+    BeamTipBody
+        ``params`` unchanged.
+
     Raises
     ------
     TypeError
@@ -88,6 +98,16 @@ def require_symmetric(params: object) -> BeamTipBody:
     ValueError
         Naming the failing symmetry condition (``alpha = 1``, ``k13 = k23``,
         ``nu11 = nu22``).
+
+    Examples
+    --------
+    >>> from gyrorotor.closed_form import require_symmetric
+    >>> from gyrorotor.params import ASYMMETRIC
+    >>> try:
+    ...     require_symmetric(ASYMMETRIC)
+    ... except ValueError as err:
+    ...     print(str(err).split(":")[1].split(" must")[0])
+     alpha=1.486
     """
     if not isinstance(params, BeamTipBody):
         raise TypeError(f"params must be a BeamTipBody, got {type(params).__name__}")
@@ -124,6 +144,20 @@ def exponents(
 
     ``r1 = sqrt(-z1)`` is the trigonometric exponent; ``r2 = sqrt(z2)`` is
     hyperbolic for ``z2 > 0`` and trigonometric (``sqrt(-z2)``) for ``z2 < 0``.
+
+    Parameters
+    ----------
+    params : BeamTipBody
+        Symmetric parameters.
+    speed, frequency : float
+        Nondimensional spin speed ``W`` and frequency ``w``.
+    orbit : {"forward", "backward"}
+        Orbit direction.
+
+    Returns
+    -------
+    tuple of float
+        ``(z1, z2)``.
 
     Examples
     --------
@@ -365,6 +399,17 @@ class ModeShape:
 
 def mode_shape_plot(result: ModeShape, ax=None):
     """Plot ``U(x)`` and ``Theta(x)`` of a :class:`ModeShape`; returns the Axes.
+
+    Parameters
+    ----------
+    result : ModeShape
+        The mode to draw.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; a new figure if None.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
 
     Examples
     --------
