@@ -33,20 +33,23 @@ equations are ``Y' = A Y`` with ``A`` entire in ``w`` (and finite for
 conditions ``L Y(1) = 0`` give the 2x2 matrix ``T = L exp(A)[:, 2:]`` and the
 *scaled determinant* ``D(w) = det T / N``, where the positive normaliser
 ``N = cosh(sqrt(zs))`` (``1 / (1 - zs/2)`` for ``zs < 0``) uses a smooth proxy
-``zs = (-b + sqrt(b^2 - 4c + 1)) / 2 >= z2`` of the growth exponent.
-``D`` is smooth, has exactly the eigenfrequencies as zeros, no poles, no
-spurious zeros and no overflow: for ``r2 < 2`` it is evaluated with the matrix exponential
-(growth below e^2, valid through the transition and at ``s = 0``); for
-``r2 >= 2`` from the 4x4 boundary matrix in the decaying basis ``cos, sin,
-e^{r2 (x - 1)}, e^{-r2 x}`` (entries bounded by 1), divided by the same basis
-at x = 0.  Roots are bracketed on a grid uniform in ``sqrt(w)`` and refined
-with Brent's method.
+``zs = (-b + sqrt(b^2 - 4c + 1)) / 2 >= z2`` of the growth exponent
+(``b = q + s^2/K``, ``c = s^2 (q/K - 1)``).  ``D`` is smooth, has exactly the
+eigenfrequencies as zeros, no poles, no spurious zeros and no overflow: for
+``r2 < 2`` it is evaluated with the matrix exponential (growth below e^2,
+valid through the transition and at ``s = 0`` where both exponents vanish);
+for ``r2 >= 2`` from the 4x4 boundary matrix in the decaying basis
+``cos, sin, e^{r2 (x - 1)}, e^{-r2 x}`` (entries bounded by 1), divided by the
+same basis at x = 0.  Roots are bracketed on a grid uniform in ``sqrt(w)``
+(step 0.02) and refined together by a vectorised Anderson-Bjorck regula falsi
+to round-off.
 
 The dissertation's own 4x4 matrix (Eq. 3.12, basis ``cos r1 x, sin r1 x,
 cosh r2 x, sinh r2 x``) is :func:`boundary_matrix`; its determinant equals
-``-det T s^2 (r1^2 + r2^2)^2 / (r1 r2)``, so it has a spurious zero at ``s = 0``
-(backward orbit at ``w = W``) and a pole with sign change at the transition
-``r2 -> 0``.  It is used only for the mode-shape coefficients.
+``-det T s^2 (r1^2 + r2^2)^2 / (r1 r2)``, so it vanishes spuriously at
+``s = 0`` (backward orbit at ``w = W``), diverges at the transition
+``r2 -> 0`` (beyond which the printed basis turns complex) and overflows with
+``cosh r2``.  It is used only for the mode-shape coefficients.
 """
 
 from __future__ import annotations

@@ -347,3 +347,20 @@ def test_bad_params_type_and_non_root():
         closed_form.mode_shape(SYMMETRIC, 0.0, 5.0)
     with pytest.raises(ValueError, match="x="):
         closed_form.mode_shape(SYMMETRIC, 0.0, 1.8475).U(1.5)
+
+
+def test_refine_converges_to_round_off():
+    from gyrorotor import _closed_form_det as det
+
+    a, b = np.array([1.5, 4.7, 0.0]), np.array([1.6, 4.8, 2.0])
+    f = np.cos
+    calls = []
+    g = lambda x: (calls.append(1), f(x))[1]  # noqa: E731
+    r = det.refine(g, a, b, f(a), f(b))
+    np.testing.assert_allclose(r, [np.pi / 2, 3 * np.pi / 2, np.pi / 2], rtol=1e-15)
+    assert len(calls) < 20
+
+
+def test_characteristic_rejects_non_finite():
+    with pytest.raises(ValueError, match="finite"):
+        closed_form.characteristic(SYMMETRIC, 0.0, [1.0, math.inf])
