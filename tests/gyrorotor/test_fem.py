@@ -220,3 +220,17 @@ def test_discretise_dispatches_to_fem():
 def test_bad_input(call, error, match):
     with pytest.raises(error, match=match):
         call()
+
+
+@pytest.mark.parametrize("speed", [1.5, 30.0])
+def test_modes_with_fem_orbits_match_closed_form(speed):
+    # every analysis accepts method="fem"; the orbit of each FE mode is the orbit whose
+    # closed-form problem has that root
+    from gyrorotor import modes
+
+    m = modes(SYMMETRIC, speed, method="fem", elements=20)
+    fw = closed_form.frequencies(SYMMETRIC, speed, 4, "forward")
+    bw = closed_form.frequencies(SYMMETRIC, speed, 4, "backward")
+    for w, direction in zip(m.frequencies[:6], m.direction[:6], strict=True):
+        exact = fw if direction == "forward" else bw
+        assert np.min(np.abs(exact / w - 1)) < 1e-4, (w, direction)
