@@ -74,12 +74,18 @@ def _shape(xi: np.ndarray, degree: int, derivative: int, h: float) -> np.ndarray
 
 
 class FEModel(Discretisation):
-    """Timoshenko finite-element model (interdependent interpolation); see :func:`fem`.
+    """Timoshenko finite-element model (cubic u, quadratic theta); see :func:`fem`.
+
+    ``ndof = 10 elements``.  The dense :meth:`eigenvalues` of the base class
+    solves a ``20 elements`` square problem (about 1 s for 60 elements); for
+    the lowest modes prefer :meth:`lowest_eigenvalues` (sparse, ~20 ms).
 
     Attributes
     ----------
     elements : int
         Number of equal elements.
+    h : float
+        Element length ``1 / elements``.
     nodes : ndarray
         Coordinates of the free nodes ``i / elements``, ``i = 1 .. elements``.
     """
