@@ -195,8 +195,35 @@ def refine(
     return np.where(exact, root, best)
 
 
+def _resolve_close_pairs(
+    fun: Callable[[np.ndarray], np.ndarray], x: np.ndarray, f: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Subdivide around local minima of |f| without a sign change.
+
+    Two roots inside one grid cell leave no sign change, but |f| dips there;
+    each such dip is resampled 32 times finer (recursively, 3 levels) so the
+    pair shows up as two sign changes.
+    """
+    for _ in range(3):
+        same = (np.sign(f[:-2]) == np.sign(f[1:-1])) & (np.sign(f[1:-1]) == np.sign(f[2:]))
+        dip = same & (np.abs(f[1:-1]) < np.abs(f[:-2])) & (np.abs(f[1:-1]) < np.abs(f[2:]))
+        centres = np.flatnonzero(dip) + 1
+        if centres.size == 0:
+            break
+        extra_x = np.concatenate([np.linspace(x[i - 1], x[i + 1], 34)[1:-1] for i in centres])
+        x = np.concatenate([x, extra_x])
+        f = np.concatenate([f, fun(extra_x)])
+        order = np.argsort(x, kind="stable")
+        x, f = x[order], f[order]
+    return x, f
+
+
 def scan(fun: Callable[[np.ndarray], np.ndarray], count: int, what: str) -> np.ndarray:
-    """First ``count`` sign changes of ``fun(t^2)`` for t > 0 (grid in t, then :func:`refine`)."""
+    """First ``count`` sign changes of ``fun(x)``, x = t^2 > 0: grid in t, dips resolved, refined.
+
+    A root pair closer than one grid cell is found through the dip of |fun|
+    (:func:`_resolve_close_pairs`), except at the 200-point chunk boundaries.
+    """
     roots: list[float] = []
     t0 = 0.0
     f0 = float(fun(np.array([0.0]))[0])
@@ -206,14 +233,14 @@ def scan(fun: Callable[[np.ndarray], np.ndarray], count: int, what: str) -> np.n
         if x[0] > LIMIT:
             raise RuntimeError(f"found only {len(roots)} of {count} {what} below {LIMIT:g}")
         f = fun(x)
-        fa = np.concatenate(([f0], f[:-1]))
-        xa = np.concatenate(([t0 * t0], x[:-1]))
+        x, f = _resolve_close_pairs(fun, np.concatenate(([t0 * t0], x)), np.concatenate(([f0], f)))
+        xa, fa, x, f = x[:-1], f[:-1], x[1:], f[1:]
         change = np.flatnonzero(np.sign(fa) * np.sign(f) < 0)
         if change.size:
             roots += refine(fun, xa[change], x[change], fa[change], f[change]).tolist()
         roots += x[f == 0].tolist()  # exact grid hits (rare)
         roots.sort()
-        t0, f0 = float(t[-1]), float(f[-1])
+        t0, f0 = float(t[-1]), float(f[-1])  # x[-1] = t[-1]^2 is still the last grid point
     return np.array(roots[:count])
 
 

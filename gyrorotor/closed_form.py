@@ -41,8 +41,10 @@ valid through the transition and at ``s = 0`` where both exponents vanish);
 for ``r2 >= 2`` from the 4x4 boundary matrix in the decaying basis
 ``cos, sin, e^{r2 (x - 1)}, e^{-r2 x}`` (entries bounded by 1), divided by the
 same basis at x = 0.  Roots are bracketed on a grid uniform in ``sqrt(w)``
-(step 0.02) and refined together by a vectorised Anderson-Bjorck regula falsi
-to round-off.
+(step 0.02), dips of ``|D|`` without a sign change (a root pair inside one
+cell) are resampled finer, and all brackets are refined together by a
+vectorised Anderson-Bjorck regula falsi to round-off.  The tests check the
+root count against Galerkin on the same interval.
 
 The dissertation's own 4x4 matrix (Eq. 3.12, basis ``cos r1 x, sin r1 x,
 cosh r2 x, sinh r2 x``) is :func:`boundary_matrix`; its determinant equals

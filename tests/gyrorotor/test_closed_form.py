@@ -383,3 +383,11 @@ def test_sec_3_3_coefficients_at_rest(name, mode, published, atol):
     m = closed_form.mode_shape(p, 0.0, closed_form.frequencies(p, 0.0, mode + 1)[mode])
     computed = {key: getattr(m, key) for key in published}
     np.testing.assert_allclose(list(computed.values()), list(published.values()), atol=atol)
+
+
+def test_scan_finds_a_root_pair_inside_one_grid_cell():
+    from gyrorotor import _closed_form_det as det
+
+    # roots at 4.01 and 4.0101 lie in one cell of the sqrt grid (width 0.08 there)
+    fun = lambda x: (x - 4.01) * (x - 4.0101) * (x - 9.05)  # noqa: E731
+    np.testing.assert_allclose(det.scan(fun, 3, "roots"), [4.01, 4.0101, 9.05], rtol=1e-13)
