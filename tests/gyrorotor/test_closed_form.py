@@ -7,6 +7,8 @@ from functools import cache
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from gyrorotor import ASYMMETRIC, SYMMETRIC, closed_form
 from gyrorotor.galerkin import galerkin
@@ -391,3 +393,28 @@ def test_scan_finds_a_root_pair_inside_one_grid_cell():
     # roots at 4.01 and 4.0101 lie in one cell of the sqrt grid (width 0.08 there)
     fun = lambda x: (x - 4.01) * (x - 4.0101) * (x - 9.05)  # noqa: E731
     np.testing.assert_allclose(det.scan(fun, 3, "roots"), [4.01, 4.0101, 9.05], rtol=1e-13)
+
+
+@settings(max_examples=12, deadline=None)
+@given(
+    kappa=st.floats(30.0, 2000.0),
+    mu=st.floats(1e-4, 1e-2),
+    eta=st.floats(0.0, 2.0),
+    nu=st.floats(0.0, 0.01),
+    nu33=st.floats(0.0, 0.01),
+    d=st.floats(0.0, 0.2),
+    speed=st.floats(0.0, 20.0),
+)
+def test_random_symmetric_systems_match_galerkin(kappa, mu, eta, nu, nu33, d, speed):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # PhysicalityWarning for some inertia triples
+        p = replace(SYMMETRIC, kappa=kappa, mu=mu, eta=eta, nu11=nu, nu22=nu, nu33=nu33, d=d)
+    lam = galerkin(p, n=25).eigenvalues(speed)
+    gal = np.sort(lam.imag[lam.imag > 1e-9])
+    mine = np.sort(
+        np.concatenate([closed_form.frequencies(p, speed, 4, o) for o in ("forward", "backward")])
+    )
+    # the lowest four of the union are complete: each is among its orbit's first four
+    np.testing.assert_allclose(mine[:4], gal[:4], rtol=1e-6)
