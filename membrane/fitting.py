@@ -165,6 +165,7 @@ def fit(
     stress=None,
     mode: Mode | None = None,
     shear_modulus: float | None = None,
+    fixed: tuple[str, ...] = (),
     max_nfev: int = 2000,
 ) -> FitResult:
     """Fit a hyperelastic model to voltage-stretch or stress-stretch data.
@@ -187,6 +188,8 @@ def fit(
         Loading of the test data.
     shear_modulus : float, optional
         Shear modulus in the stress unit; fitted when None.
+    fixed : tuple of str
+        Names of parameters held at the template's values (e.g. ``("Jm",)``).
     max_nfev : int
         Evaluation limit of each nonlinear least-squares run.
 
@@ -239,8 +242,21 @@ def fit(
             raise ValueError(f"shear_modulus must be finite and > 0, got {shear_modulus!r}")
         shear_modulus = float(shear_modulus)
     fit_mu = kind != "voltage" and shear_modulus is None
-    names = list(material.parameters)
+    if isinstance(fixed, str):
+        fixed = (fixed,)
+    unknown = sorted(set(fixed) - set(material.parameters))
+    if unknown:
+        raise ValueError(
+            f"fixed names {unknown} are not parameters of {type(material).__name__}; "
+            f"valid names are {sorted(material.parameters)}"
+        )
+    names = [n for n in material.parameters if n not in fixed]
     has_linear = any(_is_linear(n) for n in names)
+    if fit_mu and any(_is_linear(n) for n in fixed):
+        raise ValueError(
+            "linear coefficients cannot be fixed while the shear modulus is fitted; "
+            "give shear_modulus"
+        )
     n_fit = len(names) + (1 if fit_mu and not has_linear else 0)
     if lam.size < max(n_fit, 1):
         raise ValueError(
@@ -251,13 +267,18 @@ def fit(
     if "Jm" not in names and np.isfinite(material.lockup_invariant) and np.any(
         excess >= material.lockup_invariant
     ):
-        raise ValueError(f"stretch data reach past the lock-up of {type(material).__name__}")
+        i = int(np.argmax(excess))
+        raise ValueError(
+            f"stretch data reach past the lock-up of {type(material).__name__} "
+            f"(I1 - 3 = {excess[i]:.6g} >= Jm = {material.lockup_invariant:.6g} at stretch "
+            f"{lam[i]:.6g}, index {i})"
+        )
 
     if kind == "voltage":
         target = 2 * values**2 * lam**3 + 2 * chi
     else:
         target = values / (1.0 if fit_mu else shear_modulus)
-    best, report = _fit_series(material, lam, target, kind, fit_mu, max_nfev)
+    best, report = _fit_series(material, lam, target, kind, fit_mu, max_nfev, names)
     model, q, rm = best
     fitted, mu_fit, stderr = _finish(material, rm, q, fit_mu, has_linear, shear_modulus)
     residuals = model[0]
@@ -296,26 +317,26 @@ def _bound(name: str, start: float, excess: np.ndarray) -> tuple[float, float]:
     return -np.inf, np.inf
 
 
-def _fit_series(material, lam, target, kind, fit_mu, max_nfev):
+def _fit_series(material, lam, target, kind, fit_mu, max_nfev, names):
     """Fit from several starts; Ogden / Lopez-Pamies warm-start from one term fewer."""
     cls = type(material)
     excess = _invariant_excess(lam, kind)
     starts = [dict(material.parameters)]
     n_terms = getattr(material, "n_terms", 1)
-    if cls.__name__ in _NEW_EXPONENTS and n_terms > 1:
-        (_, q_prev, rm_prev), _ = _fit_series(cls(n_terms=n_terms - 1), lam, target, kind,
-                                             fit_mu, max_nfev)
+    if cls.__name__ in _NEW_EXPONENTS and n_terms > 1 and len(names) == material.n_parameters:
+        lower = cls(n_terms=n_terms - 1)
+        (_, q_prev, rm_prev), _ = _fit_series(lower, lam, target, kind, fit_mu, max_nfev,
+                                             list(lower.parameters))
         prev = dict(zip(rm_prev.names, q_prev, strict=True))
         for alpha in _NEW_EXPONENTS[cls.__name__]:
             s = {k: v for k, v in prev.items() if k != "scale"}
             s.update({f"mu{n_terms}": 0.0, f"alpha{n_terms}": alpha})
             starts.append(s)
-    elif "Jm" in material.parameters:
+    elif "Jm" in names:
         lo = _bound("Jm", 0.0, excess)[0]
         starts += [{**material.parameters, "Jm": f * lo} for f in (1.05, 2.0, 10.0)]
-    elif "N" in material.parameters:
+    elif "N" in names:
         starts += [{**material.parameters, "N": v} for v in (2.0, 8.0, 30.0)]
-    names = list(material.parameters)
     has_linear = any(_is_linear(n) for n in names)
     rm = ResidualModel(material, lam, target, kind, names, extra_scale=fit_mu and not has_linear)
     best = None
@@ -437,7 +458,7 @@ def _finish(template, rm, q, fit_mu, has_linear, shear_modulus):
     cov = s2 * Z @ np.linalg.pinv(Jz.T @ Jz) @ Z.T
     se = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     stderr = dict(zip(names, se.tolist(), strict=True))
-    params = {n: v for n, v in values.items() if n != "scale"}
+    params = {n: float(v) for n, v in values.items() if n != "scale"}
     mu_fit = shear_modulus
     if fit_mu:
         raw = template.with_parameters(strict=False, **params)
