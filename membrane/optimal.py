@@ -31,7 +31,6 @@ __all__ = [
     "Objective",
     "OptimalVoltage",
     "equilibrium_voltage",
-    "natural_frequency",
     "naive_step",
     "optimal_voltage",
     "optimal_voltage_plot",
@@ -39,6 +38,8 @@ __all__ = [
 ]
 
 Objective = Literal["effort", "smooth"]
+#: Output points per NLP interval in the re-simulation.
+_RESAMPLE = 10
 
 
 def _finite_positive(name: str, value: object, allow_none: bool = True) -> float | None:
@@ -91,33 +92,8 @@ def equilibrium_voltage(membrane, stretch: float) -> float:
     return float(np.sqrt(max(load, 0.0) / (2.0 * lam**3)))
 
 
-def natural_frequency(membrane, stretch: float, phi: float | None = None) -> float:
-    """Undamped natural frequency (nondimensional, rad per unit tau) about an equilibrium.
-
-    Computed from the Jacobian of the casadi ODE of Eq. 5.7; the membrane's
-    natural period is ``2 pi / natural_frequency``.
-
-    Parameters
-    ----------
-    membrane : CircularMembrane
-        The actuator.
-    stretch : float
-        Equilibrium stretch.
-    phi : float, optional
-        Its voltage; by default :func:`equilibrium_voltage`.
-
-    Returns
-    -------
-    float
-        ``omega = sqrt(-d lam''/d lam)``; raises ``ValueError`` on an unstable equilibrium.
-
-    Examples
-    --------
-    >>> import membrane as m
-    >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
-    >>> natural_frequency(mem, mem.prestretch) > 0
-    True
-    """
+def _omega(membrane, stretch: float, phi: float | None = None) -> float:
+    """Undamped natural frequency about a rest state, from the Jacobian of the casadi ODE."""
     if phi is None:
         phi = equilibrium_voltage(membrane, stretch)
     x = ca.SX.sym("x", 2)
@@ -233,8 +209,8 @@ def oscillation_amplitude(stretch) -> float:
 
     Examples
     --------
-    >>> oscillation_amplitude([1.0, 1.2, 0.8])
-    0.2
+    >>> oscillation_amplitude([1.0, 1.5, 0.5])
+    0.5
     """
     s = np.asarray(stretch, dtype=float)
     if s.size == 0:
@@ -311,10 +287,11 @@ def optimal_voltage(
 
     Examples
     --------
+    >>> import numpy as np
     >>> import membrane as m
     >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
-    >>> w = natural_frequency(mem, mem.prestretch)
-    >>> res = optimal_voltage(mem, mem.prestretch, 1.4, T=2 * 3.14159 / w,
+    >>> eq = m.equilibria(mem, 0.0)[0]
+    >>> res = optimal_voltage(mem, eq, 1.4, T=2 * np.pi / m.natural_frequency(mem, eq),
     ...                       transcription=DirectCollocation(N=20))
     >>> res.success and res.terminal_error < 1e-4
     True
@@ -359,7 +336,7 @@ def optimal_voltage(
                     f"breakdown_field {breakdown_field:.4g} V/m"
                 )
 
-    omega = natural_frequency(membrane, lam_s, phi_s)
+    omega = _omega(membrane, lam_s, phi_s)
     period = 2 * np.pi / omega
     N = transcription.N
 
@@ -452,13 +429,16 @@ def _field_scale(membrane) -> float:
 
 
 def _resimulate(membrane, grid, phi, lam_s, phi_t, lam_t, settle):
-    """CVODES re-simulation over the move and a settling tail at the target voltage."""
-    from functools import partial
+    """CVODES re-simulation over the move and a settling tail at the target voltage.
 
-    move = simulate(membrane, partial(_interp, grid=grid, values=phi), grid[-1], x0=[lam_s, 0.0])
+    The voltage is passed as samples on a uniform grid that contains the NLP grid,
+    so the core's piecewise-linear input is exactly :meth:`OptimalVoltage.phi_function`.
+    """
+    fine = np.linspace(0.0, grid[-1], _RESAMPLE * (grid.size - 1) + 1)
+    move = simulate(membrane, _interp(fine, grid, phi), grid[-1], x0=[lam_s, 0.0])
     terminal = (float(move.stretch[-1]), float(move.rate[-1]))
     try:
-        tail_period = 2 * np.pi / natural_frequency(membrane, lam_t, phi_t)
+        tail_period = 2 * np.pi / _omega(membrane, lam_t, phi_t)
     except ValueError:
         tail_period = grid[-1]
     tail = simulate(membrane, float(phi_t), settle * tail_period, x0=list(terminal))

@@ -1,0 +1,135 @@
+"""Optimal voltage trajectories: rest-to-rest, controlled snap-through, minimum time."""
+
+import pickle
+
+import numpy as np
+import pytest
+
+import membrane as m
+from membrane.optimal import (
+    equilibrium_voltage,
+    naive_step,
+    optimal_voltage,
+    oscillation_amplitude,
+)
+from membrane.transcription import DirectCollocation, MultipleShooting
+
+MEM = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)  # Sec. 5.6.1
+REST = m.equilibria(MEM, 0.0)[0]
+PERIOD = 2 * np.pi / m.natural_frequency(MEM, REST)
+TARGET_SMALL = 1.5  # small-stretch branch (snap-through at 1.77)
+TARGET_LARGE = 6.0  # large-stretch branch (snap-back at 5.72)
+
+TRANSCRIPTIONS = [DirectCollocation(N=20), MultipleShooting(N=20, substeps=4)]
+
+
+@pytest.fixture(scope="module", params=TRANSCRIPTIONS, ids=["collocation", "shooting"])
+def rest_to_rest(request):
+    return optimal_voltage(MEM, REST, TARGET_SMALL, T=PERIOD, transcription=request.param)
+
+
+def test_rest_to_rest_in_one_period_has_no_residual_oscillation(rest_to_rest):
+    res = rest_to_rest
+    assert res.success, res.status
+    assert res.terminal_error < 1e-4  # re-simulated with CVODES (membrane.simulate)
+    assert res.residual_amplitude < 1e-4
+    assert np.all(res.phi >= 0) and res.phi[0] == pytest.approx(0.0, abs=1e-9)
+    assert res.phi[-1] == pytest.approx(equilibrium_voltage(MEM, TARGET_SMALL), abs=1e-8)
+
+
+def test_transcriptions_agree():
+    a, b = (optimal_voltage(MEM, REST, TARGET_SMALL, T=PERIOD, transcription=tr)
+            for tr in TRANSCRIPTIONS)
+    np.testing.assert_allclose(a.phi, b.phi, atol=2e-3)
+
+
+def test_naive_step_leaves_undamped_oscillation(rest_to_rest):
+    step = naive_step(MEM, REST, TARGET_SMALL, t_final=5 * PERIOD)
+    amplitude = oscillation_amplitude(step.stretch[step.t > PERIOD])
+    # measured: 0.256 (the step overshoots to about 1.8, close to the snap-through 1.77)
+    assert amplitude == pytest.approx(0.256, abs=0.01)
+    assert amplitude > 1e3 * rest_to_rest.residual_amplitude
+
+
+def test_controlled_jump_through_snap_through_without_overshoot():
+    folds = {f.kind: f for f in m.folds(MEM)}
+    assert TARGET_LARGE > folds["snap-back"].stretch  # a stable large-stretch equilibrium
+    res = optimal_voltage(MEM, REST, TARGET_LARGE, T=3 * PERIOD, objective="smooth",
+                          stretch_max=TARGET_LARGE, transcription=MultipleShooting(N=30))
+    assert res.success, res.status
+    assert res.terminal_error < 1e-4
+    assert res.overshoot < 1e-4
+    assert res.residual_amplitude < 1e-4
+    assert res.simulated_stretch.max() > folds["snap-through"].stretch
+
+
+def test_minimum_time_with_bounded_voltage():
+    fast = optimal_voltage(MEM, REST, TARGET_SMALL, T=None, phi_max=0.4, slew_rate=2.0,
+                           transcription=DirectCollocation(N=20))
+    slow = optimal_voltage(MEM, REST, TARGET_SMALL, T=None, phi_max=0.35, slew_rate=2.0,
+                           transcription=DirectCollocation(N=20))
+    assert fast.success and slow.success
+    assert fast.objective == "time"
+    assert fast.T < PERIOD  # faster than the one-period move (measured 0.47 periods)
+    assert slow.T > fast.T  # less voltage authority, longer move
+    assert fast.phi.max() <= 0.4 + 1e-8
+    assert np.all(np.abs(np.diff(fast.phi)) / np.diff(fast.t) <= 2.0 + 1e-6)
+    assert fast.terminal_error < 1e-4
+
+
+def test_breakdown_field_bound_in_volts_per_metre():
+    v = m.VHB4910
+    mem = m.CircularMembrane.from_physical(v.material, v.shear_modulus, v.permittivity,
+                                           v.density, thickness=1e-3, radius=6.35e-3,
+                                           prestretch=2.0)
+    rest = m.equilibria(mem, 0.0)[0]
+    period = 2 * np.pi / m.natural_frequency(mem, rest)
+    free = optimal_voltage(mem, rest, 2.3, T=0.5 * period, transcription=DirectCollocation(N=20))
+    scale = float(mem.volts_from_phi(1.0)) / 1e-3  # E = Phi lam^2 / H0 per unit phi
+    field = scale * free.phi * free.stretch**2
+    limit = 0.9 * field.max()
+    bounded = optimal_voltage(mem, rest, 2.3, T=0.5 * period, breakdown_field=limit,
+                              transcription=DirectCollocation(N=20))
+    assert bounded.success
+    assert np.max(scale * bounded.phi * bounded.stretch**2) <= limit * (1 + 1e-6)
+
+
+def test_result_pickles_and_plots(rest_to_rest):
+    again = pickle.loads(pickle.dumps(rest_to_rest))
+    assert again.phi_function(0.5 * PERIOD) == rest_to_rest.phi_function(0.5 * PERIOD)
+    ax = rest_to_rest.plot()
+    assert "stretch" in ax.get_ylabel() and "time" in ax.get_xlabel()
+    assert "voltage" in ax.right.get_ylabel()
+
+
+@pytest.mark.parametrize(
+    "kwargs, error, match",
+    [
+        (dict(target=9.0), ValueError, "lock-up"),
+        (dict(target=1.1), ValueError, "below the pre-stretch"),
+        (dict(target="big"), TypeError, "Equilibrium or a stretch"),
+        (dict(phi_max=0.1), ValueError, "above phi_max"),
+        (dict(T=-1.0), ValueError, "T must be finite and > 0"),
+        (dict(objective="fast"), ValueError, "objective must be"),
+        (dict(transcription="rk4"), TypeError, "transcription must be"),
+        (dict(breakdown_field=1e8), ValueError, "from_physical"),
+        (dict(stretch_max=1.4), ValueError, "exceeds stretch_max"),
+        (dict(slew_rate=float("nan")), ValueError, "slew_rate must be finite"),
+    ],
+)
+def test_bad_arguments_raise(kwargs, error, match):
+    args = dict(target=TARGET_SMALL, T=PERIOD, transcription=DirectCollocation(N=4))
+    args.update(kwargs)
+    target = args.pop("target")
+    with pytest.raises(error, match=match):
+        optimal_voltage(MEM, REST, target, **args)
+
+
+@pytest.mark.parametrize(
+    "make, match",
+    [(lambda: DirectCollocation(N=1), "at least 2"), (lambda: DirectCollocation(degree=0), "1..9"),
+     (lambda: MultipleShooting(substeps=0), ">= 1"), (lambda: MultipleShooting(N=2.5), "integer")],
+)
+def test_bad_transcriptions_raise(make, match):
+    with pytest.raises((ValueError, TypeError), match=match):
+        make()
