@@ -62,3 +62,33 @@ __all__ = [
     "invariants",
 ]
 # --- end membrane core ---
+
+# --- membrane studies (issue 8) ---
+from .feedback import ClosedLoopResult, PDController, pd_design, simulate_closed_loop
+from .fitting import FitResult, drucker_check, fit
+from .optimal import (
+    OptimalVoltage,
+    equilibrium_voltage,
+    naive_step,
+    optimal_voltage,
+    oscillation_amplitude,
+)
+from .transcription import DirectCollocation, MultipleShooting
+
+__all__ += [
+    "ClosedLoopResult",
+    "DirectCollocation",
+    "FitResult",
+    "MultipleShooting",
+    "OptimalVoltage",
+    "PDController",
+    "drucker_check",
+    "equilibrium_voltage",
+    "fit",
+    "naive_step",
+    "optimal_voltage",
+    "oscillation_amplitude",
+    "pd_design",
+    "simulate_closed_loop",
+]
+# --- end membrane studies ---

@@ -78,8 +78,9 @@ class PDController:
     @property
     def loop_transfer(self) -> control.TransferFunction:
         """Open loop ``L(s) = (kp + kd s) G(s)``, ``G`` from phi to stretch (root locus)."""
-        G = control.ss2tf(self.plant[0, 0])
-        return control.tf([self.kd, self.kp], [1.0]) * G
+        a, c, b = self.A[1, 0], -self.A[1, 1], self.B[1, 0]
+        return control.tf([b * self.kd, b * self.kp], [1.0, c, -a], inputs=["stretch_error"],
+                          outputs=["stretch"], name="loop")
 
     @property
     def poles(self) -> np.ndarray:

@@ -25,7 +25,8 @@ TRANSCRIPTIONS = [DirectCollocation(N=20), MultipleShooting(N=20, substeps=4)]
 
 @pytest.fixture(scope="module", params=TRANSCRIPTIONS, ids=["collocation", "shooting"])
 def rest_to_rest(request):
-    return optimal_voltage(MEM, REST, TARGET_SMALL, T=PERIOD, transcription=request.param)
+    return optimal_voltage(MEM, REST, TARGET_SMALL, T=PERIOD, objective="smooth",
+                           transcription=request.param)
 
 
 def test_rest_to_rest_in_one_period_has_no_residual_oscillation(rest_to_rest):
@@ -38,9 +39,26 @@ def test_rest_to_rest_in_one_period_has_no_residual_oscillation(rest_to_rest):
 
 
 def test_transcriptions_agree():
-    a, b = (optimal_voltage(MEM, REST, TARGET_SMALL, T=PERIOD, transcription=tr)
-            for tr in TRANSCRIPTIONS)
+    a, b = (optimal_voltage(MEM, REST, TARGET_SMALL, T=PERIOD, objective="smooth",
+                            transcription=tr) for tr in TRANSCRIPTIONS)
     np.testing.assert_allclose(a.phi, b.phi, atol=2e-3)
+
+
+def _effort(res):
+    t = np.linspace(0, res.T, 4001)
+    return np.trapezoid(res.phi_function(t) ** 2, t)
+
+
+def _roughness(res):
+    return np.sum(np.diff(res.phi) ** 2 / np.diff(res.t))
+
+
+def test_each_objective_is_optimal_for_itself(rest_to_rest):
+    effort = optimal_voltage(MEM, REST, TARGET_SMALL, T=PERIOD, objective="effort",
+                             transcription=rest_to_rest.transcription)
+    assert effort.success and effort.terminal_error < 1e-4
+    assert _effort(effort) < _effort(rest_to_rest)
+    assert _roughness(rest_to_rest) < _roughness(effort)
 
 
 def test_naive_step_leaves_undamped_oscillation(rest_to_rest):
