@@ -464,10 +464,18 @@ def _finish(template, rm, q, fit_mu, has_linear, shear_modulus):
         raw = template.with_parameters(strict=False, **params)
         if has_linear:
             _, value, target = raw.consistency()
-            mu_fit = float(shear_modulus or 1.0) * value / target
+            mu_fit = float(value / target)
             fitted = raw.normalized()
-            stderr = {n: (s / mu_fit if _is_linear(n) else s) for n, s in stderr.items()}
-            stderr["shear_modulus"] = float("nan")  # not separately identified here
+            # delta method for p_i = q_i / mu(q) (linear names) and mu(q) = cons(q) / target
+            _, gcons = rm.constraint(q)
+            gmu = gcons / target
+            D = np.eye(len(names))
+            for i, n in enumerate(names):
+                if _is_linear(n):
+                    D[i] = D[i] / mu_fit - q[i] * gmu / mu_fit**2
+            D = np.vstack([D, gmu])
+            se_p = np.sqrt(np.clip(np.diag(D @ cov @ D.T), 0.0, None))
+            stderr = dict(zip([*names, "shear_modulus"], se_p.tolist(), strict=True))
         else:
             mu_fit = float(values["scale"])
             fitted = raw

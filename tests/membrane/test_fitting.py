@@ -246,3 +246,19 @@ def test_fitted_jm_keeps_data_inside_lockup():
     res = fit(m.Gent(Jm=50.0), phi=voltage_data(m.Gent(Jm=96.0), lam), stretch=lam, chi=1.0)
     assert res.material.Jm > 2 * 7.0**2 + 7.0**-4 - 3
     assert res.material.Jm == pytest.approx(96.0, rel=1e-8)
+
+
+def test_standard_errors_scale_with_noise():
+    # stderr from the Jacobian: proportional to the noise level, and covering the truth
+    true = m.Yeoh(xi=[0.5, 2e-3, 1e-6])
+    lam = np.linspace(1.05, 5.0, 60)
+    clean = stress_data(true, lam, "uniaxial", 16.92e3)
+    noise = np.random.default_rng(1).normal(size=lam.size)
+    fits = [fit(m.Yeoh(n_terms=3), stretch=lam, stress=clean * (1 + eps * noise),
+                mode="uniaxial") for eps in (1e-4, 1e-3)]
+    ratio = fits[1].stderr["xi2"] / fits[0].stderr["xi2"]
+    assert ratio == pytest.approx(10.0, rel=0.05)
+    assert set(fits[0].stderr) == {"xi1", "xi2", "xi3", "shear_modulus"}
+    for f in fits:
+        assert abs(f.shear_modulus - 16.92e3) < 5 * f.stderr["shear_modulus"]
+        assert abs(f.material.xi[1] - 2e-3) < 5 * f.stderr["xi2"]
