@@ -58,6 +58,16 @@ def test_sweep_and_plot(tmp_path):
                                                 for p in np.linspace(0, 0.4, 9))
 
 
+def test_trace_json_matches_api(tmp_path):
+    png = tmp_path / "trace.png"
+    status, text = run(["trace", "--chi", "1", "--json", "--plot", str(png)])
+    rows = json.loads(text)["rows"]
+    path = m.trace(MEM)
+    assert status == 0 and png.stat().st_size > 0
+    np.testing.assert_allclose([r["stretch"] for r in rows], path.stretch, rtol=1e-12)
+    assert [r["stable"] for r in rows] == [bool(b) for b in path.stable]
+
+
 def test_simulate_json_matches_api():
     status, text = run(["simulate", "--chi", "1", "--phi", "0.2", "--t-final", "5",
                         "--points", "11", "--json"])
