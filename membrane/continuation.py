@@ -38,10 +38,11 @@ from typing import Literal
 
 import casadi as ca
 import numpy as np
+from tqdm.auto import tqdm
 
 __all__ = ["ContinuationFold", "ContinuationResult", "StopReason", "continuation"]
 
-StopReason = Literal["p_bounds", "x_bounds", "max_steps", "step_min", "newton"]
+StopReason = Literal["p_bounds", "x_bounds", "stop", "max_steps", "step_min", "newton"]
 
 
 @dataclass(frozen=True)
@@ -122,10 +123,19 @@ class _System:
         r = F(x, p)
         jx, jp = ca.jacobian(r, x), ca.jacobian(r, p)
         self.jac = ca.Function("residual_jacobian", [x, p], [r, ca.horzcat(jx, jp)])
-        g = ca.vertcat(r, ca.mtimes(jx, v), ca.dot(c, v) - 1)
-        z = ca.vertcat(x, p, v)
-        self.moore_spence = ca.Function("moore_spence", [z, c], [g, ca.jacobian(g, z)])
+        self._symbols = (x, p, v, c, r, jx)
+        self._moore_spence: ca.Function | None = None
         self.n = n
+
+    @property
+    def moore_spence(self) -> ca.Function:
+        """Moore-Spence system and its Jacobian, built at the first fold (second derivatives)."""
+        if self._moore_spence is None:
+            x, p, v, c, r, jx = self._symbols
+            g = ca.vertcat(r, ca.mtimes(jx, v), ca.dot(c, v) - 1)
+            z = ca.vertcat(x, p, v)
+            self._moore_spence = ca.Function("moore_spence", [z, c], [g, ca.jacobian(g, z)])
+        return self._moore_spence
 
     def eval(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         r, j = self.jac(y[:-1], y[-1])
@@ -211,6 +221,8 @@ def continuation(
     max_newton: int = 8,
     max_angle: float = 0.5,
     locate_folds: bool = True,
+    stop: Callable[[np.ndarray, float], bool] | None = None,
+    progress: bool | None = None,
 ) -> ContinuationResult:
     """Follow the solution curve of ``F(x, p) = 0`` by pseudo-arclength continuation.
 
@@ -244,6 +256,11 @@ def continuation(
         Largest angle (rad) between consecutive tangents of an accepted step.
     locate_folds : bool
         Locate each detected fold by the Moore-Spence system.
+    stop : callable, optional
+        ``stop(x, p) -> bool``; the run ends after the first accepted point
+        where it returns True (reason ``"stop"``).
+    progress : bool, optional
+        Show a tqdm counter of accepted steps (default: only on a terminal).
 
     Returns
     -------
@@ -294,6 +311,8 @@ def continuation(
     h = step
     reason: StopReason = "max_steps"
     cos_max = math.cos(max_angle)
+    bar = tqdm(desc="continuation", unit="step", leave=False,
+               disable=None if progress is None else not progress)
     while len(ys) <= max_steps:
         y_pred = y + h * t
         y_new, iters = _newton(system, y_pred.copy(), t, y_pred, tol, max_newton)
@@ -313,6 +332,7 @@ def continuation(
         y, t = y_new, t_new
         ys.append(y)
         ts.append(t)
+        bar.update()
         if iters <= 2:
             h = min(step_max, 1.6 * h)
         elif iters >= 5:
@@ -323,6 +343,10 @@ def continuation(
         if np.any(y[:-1] < lo) or np.any(y[:-1] > hi):
             reason = "x_bounds"
             break
+        if stop is not None and stop(y[:-1].copy(), float(y[-1])):
+            reason = "stop"
+            break
+    bar.close()
     ya, ta = np.array(ys), np.array(ts)
     stable = None
     if stability is not None:

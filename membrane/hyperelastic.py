@@ -66,6 +66,19 @@ def _as_array(value: Any, name: str) -> np.ndarray:
     return arr
 
 
+def _mapped(functions: dict[str, Any], name: str, n: int) -> ca.Function:
+    """``functions[name]`` mapped over n columns (cached per size; implicit maps are slow)."""
+    if n == 1:
+        return functions[name]
+    cache = functions.setdefault("_maps", {})
+    key = (name, n)
+    if key not in cache:
+        if len(cache) > 32:
+            cache.clear()
+        cache[key] = functions[name].map(n)
+    return cache[key]
+
+
 def _show(arr: np.ndarray) -> str:
     if arr.ndim == 0:
         return repr(float(arr))
@@ -105,8 +118,49 @@ class Material(abc.ABC):
 
     @classmethod
     @abc.abstractmethod
+    def _fields(cls, values: dict[str, Any]) -> dict[str, Any]:
+        """Dataclass field values from a full :attr:`parameters` dict (not validated)."""
+
+    @classmethod
     def _from_parameters(cls, values: dict[str, float], strict: bool) -> Material:
-        """Build an instance from a full :attr:`parameters` dict."""
+        return cls(**cls._fields(values), strict=strict)
+
+    def parametric_energy(self, lam1: Any, lam2: Any, parameters: dict[str, Any]) -> Any:
+        """Energy with some coefficients replaced by (possibly symbolic casadi) values.
+
+        For fitting with casadi: the coefficients can be SX/MX symbols, so that
+        residuals and their exact gradients with respect to the parameters come
+        from AD.  No validation is done on the replaced values.
+
+        Parameters
+        ----------
+        lam1, lam2 : float or casadi SX/MX
+            In-plane principal stretches.
+        parameters : dict
+            Values by the names of :attr:`parameters` (unknown names raise ``TypeError``).
+
+        Examples
+        --------
+        >>> import casadi as ca, membrane as m
+        >>> jm = ca.SX.sym("Jm")
+        >>> e = m.Gent().parametric_energy(2.0, 2.0, {"Jm": jm})
+        >>> round(float(ca.Function("e", [jm], [e])(138.8)), 6) == round(
+        ...     float(m.Gent(Jm=138.8).strain_energy(2.0)), 6)
+        True
+        """
+        current: dict[str, Any] = dict(self.parameters)
+        unknown = sorted(set(parameters) - set(current))
+        if unknown:
+            raise TypeError(
+                f"{type(self).__name__}.parametric_energy: unknown parameter(s) {unknown}; "
+                f"valid names are {sorted(current)}"
+            )
+        current.update(parameters)
+        clone = object.__new__(type(self))
+        clone.__dict__.update({k: v for k, v in self.__dict__.items() if k != "_functions"})
+        for name, value in self._fields(current).items():
+            object.__setattr__(clone, name, value)
+        return clone.energy(lam1, lam2)
 
     # --------------------------------------------------------------- validation
     def __post_init__(self) -> None:
@@ -272,7 +326,7 @@ class Material(abc.ABC):
         flat = [np.broadcast_to(a, shape).reshape(1, -1) for a in args]
         if flat[0].size == 0:
             return [np.zeros(shape) for _ in range(self._functions[name].n_out())]
-        out = self._functions[name](*flat)
+        out = _mapped(self._functions, name, flat[0].size)(*flat)
         out = out if isinstance(out, (list, tuple)) else [out]
         res = [np.asarray(o, dtype=float).reshape(shape) for o in out]
         return [r if r.shape else float(r) for r in res]
