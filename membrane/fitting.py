@@ -33,13 +33,12 @@ from typing import Literal
 import numpy as np
 from scipy.optimize import least_squares
 
-from .lsq import ResidualModel, constrained_lstsq
+from .lsq import LINEAR_PREFIXES, ResidualModel, constrained_lstsq
 
 __all__ = ["FitResult", "Mode", "drucker_check", "fit", "fit_plot"]
 
 Mode = Literal["uniaxial", "equibiaxial", "pure_shear"]
 _MODES = ("uniaxial", "equibiaxial", "pure_shear")
-_LINEAR_PREFIXES = ("xi", "mu")
 _NEW_EXPONENTS = {
     "Ogden": (-2.0, 1.0, 4.0, 8.0, 12.0, 20.0),
     "LopezPamies": (0.5, 2.0, 3.0, 5.0, 8.0, 12.0),
@@ -153,7 +152,7 @@ def _invariant_excess(stretch: np.ndarray, kind: str) -> np.ndarray:
 
 
 def _is_linear(name: str) -> bool:
-    return name.startswith(_LINEAR_PREFIXES)
+    return name.startswith(LINEAR_PREFIXES)
 
 
 def fit(
@@ -463,12 +462,10 @@ def _finish(template, rm, q, fit_mu, has_linear, shear_modulus):
     if fit_mu:
         raw = template.with_parameters(strict=False, **params)
         if has_linear:
-            _, value, target = raw.consistency()
-            mu_fit = float(value / target)
+            # mu(q) = implied shear modulus of the raw coefficients (consistency: 1)
+            mu_fit, gmu = rm.constraint(q)
             fitted = raw.normalized()
-            # delta method for p_i = q_i / mu(q) (linear names) and mu(q) = cons(q) / target
-            _, gcons = rm.constraint(q)
-            gmu = gcons / target
+            # delta method for p_i = q_i / mu(q) (linear names) and mu(q)
             D = np.eye(len(names))
             for i, n in enumerate(names):
                 if _is_linear(n):

@@ -6,21 +6,24 @@
   the global optimum for models that are linear in their coefficients.
 - :class:`ResidualModel`: the residual vector of a material model on a data set
   as a casadi function of the free parameters, built from the material's own
-  energy with symbolic coefficients, so the Jacobian is exact (casadi AD).
-
-The symbolic material is an instance of the template's class whose dataclass
-fields hold casadi symbols; nothing about a model is re-derived here.
+  energy with symbolic coefficients (``Material.parametric_energy``), so the
+  Jacobian is exact (casadi AD).  The small-strain consistency condition is
+  derived from the same energy: the shear modulus implied by the coefficients,
+  ``(d2u/dlam2 at lam = 1) / 12``, must equal 1 (mu).  Nothing about a model is
+  re-derived by hand here.
 """
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
 
-__all__ = ["LinearSolve", "ResidualModel", "constrained_lstsq", "symbolic_material"]
+__all__ = ["LINEAR_PREFIXES", "LinearSolve", "ResidualModel", "constrained_lstsq"]
+
+#: Parameter names that enter the energy linearly (coefficients relative to mu).
+LINEAR_PREFIXES = ("xi", "mu")
 
 
 @dataclass(frozen=True)
@@ -104,49 +107,15 @@ def constrained_lstsq(
     return LinearSolve((q0 + Z @ w) / scale, int(keep.sum()), cond)
 
 
-def symbolic_material(template, values: dict[str, object]):
-    """Instance of ``type(template)`` whose coefficients are casadi expressions.
+class _Symbolic:
+    """The template's energy with some coefficients replaced by casadi expressions."""
 
-    Parameters
-    ----------
-    template : Material
-        A material of the core library (frozen dataclass).
-    values : dict
-        One casadi expression (or float) per name of ``template.parameters``.
+    def __init__(self, template, values: dict[str, object]) -> None:
+        self.template = template
+        self.values = values
 
-    Returns
-    -------
-    Material
-        Unvalidated instance, only for building casadi expressions of its energy.
-
-    Examples
-    --------
-    >>> import membrane as m
-    >>> x = ca.SX.sym("x")
-    >>> symbolic_material(m.Gent(), {"Jm": x}).energy(2.0, 2.0).is_constant()
-    False
-    """
-    cls = type(template)
-    obj = object.__new__(cls)
-    used = set()
-    for f in dataclasses.fields(cls):
-        if f.name == "strict":
-            object.__setattr__(obj, "strict", False)
-            continue
-        current = getattr(template, f.name)
-        if isinstance(current, tuple):
-            names = [f"{f.name}{i + 1}" for i in range(len(current))]
-            object.__setattr__(obj, f.name, tuple(values[n] for n in names))
-        else:
-            names = [f.name]
-            object.__setattr__(obj, f.name, values[f.name])
-        used.update(names)
-    if used != set(template.parameters):
-        raise TypeError(
-            f"cannot build a symbolic {cls.__name__}: fields {sorted(used)} do not match "
-            f"parameters {sorted(template.parameters)}"
-        )
-    return obj
+    def energy(self, lam1, lam2):
+        return self.template.parametric_energy(lam1, lam2, self.values)
 
 
 def _response(material, lam, mode: str):
@@ -160,6 +129,14 @@ def _response(material, lam, mode: str):
     if mode == "pure_shear":
         return ca.gradient(material.energy(lam, ca.SX(1.0)), lam)
     raise ValueError(f"unknown mode {mode!r}")
+
+
+def _shear_ratio(material):
+    """Small-strain shear modulus over mu implied by the energy: ``u''(1)/12`` equibiaxially."""
+    lam = ca.SX.sym("lam")
+    du = ca.gradient(material.energy(lam, lam), lam)
+    d2u = ca.gradient(du, lam)
+    return ca.substitute(d2u, lam, ca.SX(1.0)) / 12
 
 
 class ResidualModel:
@@ -194,20 +171,25 @@ class ResidualModel:
         q = ca.SX.sym("q", len(self.names))
         values: dict[str, object] = {k: float(v) for k, v in params.items()}
         values.update({n: q[i] for i, n in enumerate(free)})
-        mat = symbolic_material(template, values)
+        mat = _Symbolic(template, values)
         lam = ca.SX.sym("lam")
         resp = ca.Function("resp", [lam, q], [_response(mat, lam, mode)])
         scale = q[len(free)] if extra_scale else 1.0
         R = ca.vertcat(*[resp(float(x), q) for x in stretch]) * scale - ca.DM(target)
-        _, value, target_value = template.consistency()
-        cons = mat.consistency()[1]
-        self.constraint_target = float(target_value)
+        cons = _shear_ratio(mat)
+        self.constraint_target = 1.0
         self.q = q
         self.R = R
-        self.cons = ca.SX(cons)
+        self.cons = cons
         self._f = ca.Function("R", [q], [R, ca.jacobian(R, q)])
         self._c = ca.Function("c", [q], [self.cons, ca.jacobian(self.cons, q)])
-        self.constrained = bool(ca.depends_on(self.cons, q)) if len(self.names) else False
+        # the condition binds when the implied shear modulus depends on a linear coefficient
+        # (Arruda-Boyce's N enters it only through an identity, normalised by construction)
+        self.constrained = any(
+            bool(ca.depends_on(self.cons, q[i]))
+            for i, n in enumerate(self.names)
+            if n.startswith(LINEAR_PREFIXES)
+        )
 
     def __call__(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Residual vector and its Jacobian at the parameter vector ``x``."""

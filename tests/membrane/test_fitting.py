@@ -262,3 +262,18 @@ def test_standard_errors_scale_with_noise():
     for f in fits:
         assert abs(f.shear_modulus - 16.92e3) < 5 * f.stderr["shear_modulus"]
         assert abs(f.material.xi[1] - 2e-3) < 5 * f.stderr["xi2"]
+
+
+@pytest.mark.parametrize("material", [t for t, _ in TRUE], ids=lambda x: type(x).__name__)
+def test_symbolic_residual_matches_numeric_material(material):
+    from membrane.lsq import ResidualModel
+
+    lam = np.linspace(1.2, 4.0, 7)
+    names = list(material.parameters)
+    rm = ResidualModel(material, lam, np.zeros(lam.size), "voltage", names)
+    x = np.array([material.parameters[n] for n in names])
+    r, J = rm(x)
+    np.testing.assert_allclose(r, material.material_function(lam), rtol=1e-12)
+    assert J.shape == (lam.size, len(names))
+    # the consistency derived from the energy (implied shear modulus) is satisfied: 1
+    assert rm.constraint(x)[0] == pytest.approx(1.0, rel=1e-12)
