@@ -11,6 +11,8 @@ Examples::
     membrane fit data.csv --material yeoh --terms 12 --chi 1   # columns stretch,phi
     membrane fit test.csv --material ogden --terms 3 --mode uniaxial  # stretch,stress
     membrane optimize --chi 1 --target 1.5 --periods 1
+    membrane optimize --physical vhb4910 --prestretch 2 --target 2.3 --periods 0.5 \
+        --breakdown-field 1.2e8
 
 Bad arguments print one line ``membrane: error: ...`` and exit with status 2.
 """
@@ -116,6 +118,8 @@ def _parser() -> _Parser:
             p.add_argument("--phi-max", type=float, default=1.0, help="voltage bound")
             p.add_argument("--slew-rate", type=float, default=None, help="bound on |phi'|")
             p.add_argument("--stretch-max", type=float, default=None, help="stretch bound")
+            p.add_argument("--breakdown-field", type=float, default=None,
+                           help="bound on E = Phi lam^2/H0 in V/m (needs --physical)")
             p.add_argument("--objective", choices=["effort", "smooth"], default="effort")
             p.add_argument("--transcription", choices=["collocation", "shooting"],
                            default="collocation")
@@ -309,7 +313,8 @@ def _cmd_optimize(args, mem):
         T = args.periods * 2 * math.pi / _omega(mem, lam0)
     res = optimal_voltage(mem, start, args.target, T=T, transcription=tr,
                           objective=args.objective, phi_max=args.phi_max,
-                          slew_rate=args.slew_rate, stretch_max=args.stretch_max)
+                          slew_rate=args.slew_rate, stretch_max=args.stretch_max,
+                          breakdown_field=args.breakdown_field)
     rows = [{"t": float(t), "phi": float(p), "stretch": float(s), "rate": float(r)}
             for t, p, s, r in zip(res.t, res.phi, res.stretch, res.rate, strict=True)]
     summary = {"T": res.T, "success": res.success, "status": res.status,
