@@ -369,6 +369,11 @@ def main(argv: list[str] | None = None, out=None) -> int:
     out : file, optional
         Where results go (default ``sys.stdout``).
 
+    Returns
+    -------
+    int
+        Exit status: 0, or 2 after a one-line error message on standard error.
+
     Examples
     --------
     >>> main(["folds", "--chi", "1", "--csv"])  # doctest: +SKIP

@@ -207,6 +207,16 @@ class OptimalVoltage:
 def oscillation_amplitude(stretch) -> float:
     """Half the peak-to-peak value of a stretch history.
 
+    Parameters
+    ----------
+    stretch : array_like
+        Stretch samples (non-empty).
+
+    Returns
+    -------
+    float
+        ``(max - min) / 2``.
+
     Examples
     --------
     >>> oscillation_amplitude([1.0, 1.5, 0.5])
