@@ -583,6 +583,8 @@ def fit_plot(result: FitResult, ax=None):
     """
     import matplotlib.pyplot as plt
 
+    from .actuator import CircularMembrane
+
     if ax is None:
         _, ax = plt.subplots(figsize=(5.6, 4.2))
     mat = result.material
@@ -593,7 +595,7 @@ def fit_plot(result: FitResult, ax=None):
         top = min(top, mat.max_stretch * (1 - 1e-4))
     if result.kind == "voltage":
         lam = np.linspace(1.0 + 1e-6, top, 800)
-        p2 = (mat.material_function(lam) - 2 * result.chi) / (2 * lam**3)
+        p2 = CircularMembrane(mat, chi=result.chi).phi_squared(lam)
         ok = p2 >= 0
         ax.plot(np.sqrt(p2[ok]), lam[ok], "-", label=f"{name}, RMS {result.rms:.2g}")
         if not any(line.get_label() == "data" for line in ax.get_lines()):

@@ -83,13 +83,13 @@ def equilibrium_voltage(membrane, stretch: float) -> float:
     lock = float(membrane.material.max_stretch)
     if lam >= lock:
         raise ValueError(f"stretch must be below the lock-up stretch {lock:.6g}, got {lam}")
-    load = float(membrane.material.material_function(lam)) - 2.0 * float(membrane.chi)
-    if load < -1e-12:
+    phi2 = float(membrane.phi_squared(lam))
+    if phi2 < -1e-12:
         raise ValueError(
             f"stretch {lam} is below the pre-stretch {float(membrane.prestretch):.6g}: "
             "no voltage >= 0 holds it at rest"
         )
-    return float(np.sqrt(max(load, 0.0) / (2.0 * lam**3)))
+    return float(np.sqrt(max(phi2, 0.0)))
 
 
 def _omega(membrane, stretch: float, phi: float | None = None) -> float:
