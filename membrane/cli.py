@@ -308,7 +308,7 @@ def _cmd_optimize(args, mem):
     T = None
     if args.periods is not None:
         lam0 = start.stretch if args.start is None else args.start
-        from .optimal import _omega
+        from .moves import _omega
 
         T = args.periods * 2 * math.pi / _omega(mem, lam0)
     res = optimal_voltage(mem, start, args.target, T=T, transcription=tr,

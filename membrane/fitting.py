@@ -31,20 +31,13 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
-from scipy.optimize import least_squares
 
-from .lsq import LINEAR_PREFIXES, ResidualModel, constrained_lstsq
+from .fitsolve import finish, fit_series, invariant_excess, is_linear
 
 __all__ = ["FitResult", "Mode", "drucker_check", "fit", "fit_plot"]
 
 Mode = Literal["uniaxial", "equibiaxial", "pure_shear"]
 _MODES = ("uniaxial", "equibiaxial", "pure_shear")
-_NEW_EXPONENTS = {
-    "Ogden": (-2.0, 1.0, 4.0, 8.0, 12.0, 20.0),
-    "LopezPamies": (0.5, 2.0, 3.0, 5.0, 8.0, 12.0),
-}
-_ALPHA_MAX = 30.0
-_EXPLORE_NFEV = 150
 _SNAP_SEARCH = 1.25
 
 
@@ -139,20 +132,6 @@ def _array(name: str, values, positive: bool = False) -> np.ndarray:
         i = int(np.flatnonzero(arr <= 0)[0])
         raise ValueError(f"{name} must be positive, got {arr[i]!r} at index {i}")
     return arr
-
-
-def _invariant_excess(stretch: np.ndarray, kind: str) -> np.ndarray:
-    """``I1 - 3`` along the data's deformation."""
-    lam = stretch
-    if kind in ("voltage", "equibiaxial"):
-        return 2 * lam**2 + lam**-4 - 3
-    if kind == "uniaxial":
-        return lam**2 + 2 / lam - 3
-    return lam**2 + lam**-2 - 2
-
-
-def _is_linear(name: str) -> bool:
-    return name.startswith(LINEAR_PREFIXES)
 
 
 def fit(
@@ -250,8 +229,8 @@ def fit(
             f"valid names are {sorted(material.parameters)}"
         )
     names = [n for n in material.parameters if n not in fixed]
-    has_linear = any(_is_linear(n) for n in names)
-    if fit_mu and any(_is_linear(n) for n in fixed):
+    has_linear = any(is_linear(n) for n in names)
+    if fit_mu and any(is_linear(n) for n in fixed):
         raise ValueError(
             "linear coefficients cannot be fixed while the shear modulus is fitted; "
             "give shear_modulus"
@@ -262,7 +241,7 @@ def fit(
             f"{lam.size} data points are fewer than the {n_fit} parameters of "
             f"{type(material).__name__}"
         )
-    excess = _invariant_excess(lam, kind)
+    excess = invariant_excess(lam, kind)
     if "Jm" not in names and np.isfinite(material.lockup_invariant) and np.any(
         excess >= material.lockup_invariant
     ):
@@ -277,9 +256,9 @@ def fit(
         target = 2 * values**2 * lam**3 + 2 * chi
     else:
         target = values / (1.0 if fit_mu else shear_modulus)
-    best, report = _fit_series(material, lam, target, kind, fit_mu, max_nfev, names)
+    best, report = fit_series(material, lam, target, kind, fit_mu, max_nfev, names)
     model, q, rm = best
-    fitted, mu_fit, stderr = _finish(material, rm, q, fit_mu, has_linear, shear_modulus)
+    fitted, mu_fit, stderr = finish(material, rm, q, fit_mu, has_linear, shear_modulus)
     residuals = model[0]
     if kind != "voltage" and not fit_mu:
         residuals = residuals * shear_modulus
@@ -304,182 +283,6 @@ def fit(
         drucker_range=rng,
         drucker_violation=violation,
     )
-
-
-def _bound(name: str, start: float, excess: np.ndarray) -> tuple[float, float]:
-    if name == "Jm":
-        return float(excess.max()) * (1 + 1e-9) + 1e-12, np.inf
-    if name == "N":
-        return 1e-3, np.inf
-    if name.startswith("alpha"):
-        return (1e-6, _ALPHA_MAX) if start > 0 else (-_ALPHA_MAX, -1e-6)
-    return -np.inf, np.inf
-
-
-def _fit_series(material, lam, target, kind, fit_mu, max_nfev, names):
-    """Fit from several starts; Ogden / Lopez-Pamies warm-start from one term fewer."""
-    cls = type(material)
-    excess = _invariant_excess(lam, kind)
-    starts = [dict(material.parameters)]
-    n_terms = getattr(material, "n_terms", 1)
-    if cls.__name__ in _NEW_EXPONENTS and n_terms > 1 and len(names) == material.n_parameters:
-        lower = cls(n_terms=n_terms - 1)
-        (_, q_prev, rm_prev), _ = _fit_series(lower, lam, target, kind, fit_mu, max_nfev,
-                                             list(lower.parameters))
-        prev = dict(zip(rm_prev.names, q_prev, strict=True))
-        for alpha in _NEW_EXPONENTS[cls.__name__]:
-            s = {k: v for k, v in prev.items() if k != "scale"}
-            s.update({f"mu{n_terms}": 0.0, f"alpha{n_terms}": alpha})
-            starts.append(s)
-    elif "Jm" in names:
-        lo = _bound("Jm", 0.0, excess)[0]
-        starts += [{**material.parameters, "Jm": f * lo} for f in (1.05, 2.0, 10.0)]
-    elif "N" in names:
-        starts += [{**material.parameters, "N": v} for v in (2.0, 8.0, 30.0)]
-    has_linear = any(_is_linear(n) for n in names)
-    rm = ResidualModel(material, lam, target, kind, names, extra_scale=fit_mu and not has_linear)
-    best = None
-    report = {"starts": 0, "nfev": 0}
-    for start in starts:
-        x0 = np.array([start.get(n, 1.0) for n in rm.names], dtype=float)
-        bounds = {n: _bound(n, start[n], excess) for n in names if not _is_linear(n)}
-        for i, n in enumerate(rm.names):
-            if n in bounds:
-                lo, hi = bounds[n]
-                x0[i] = min(max(x0[i], lo + 1e-6 * abs(lo)), hi)
-        try:
-            out = _solve(rm, x0, bounds, fit_mu, min(_EXPLORE_NFEV, max_nfev))
-        except (ValueError, np.linalg.LinAlgError, RuntimeError) as err:
-            report.setdefault("failed_starts", []).append(str(err))
-            continue
-        report["starts"] += 1
-        report["nfev"] += out["nfev"]
-        if not np.isfinite(out["cost"]):
-            continue
-        if best is None or out["cost"] < best[3]["cost"]:
-            best = ((out["r"], out["J"]), out["x"], rm, out, bounds)
-    if best is None:
-        raise RuntimeError(f"every start of the {cls.__name__} fit failed: {report}")
-    if len(starts) > 1 and max_nfev > _EXPLORE_NFEV:  # polish the best start
-        out = _solve(rm, best[1], best[4], fit_mu, max_nfev)
-        report["nfev"] += out["nfev"]
-        if out["cost"] <= best[3]["cost"]:
-            best = ((out["r"], out["J"]), out["x"], rm, out, best[4])
-    info = best[3]
-    report.update({k: info[k] for k in ("method", "status", "message", "success", "cost",
-                                         "condition", "rank")})
-    return (best[0], best[1], best[2]), report
-
-
-def _solve(rm: ResidualModel, x0, bounds, fit_mu, max_nfev) -> dict:
-    """Project the linear coefficients, then bounded trust-region LSQ with elimination."""
-    names = rm.names
-    lin = [i for i, n in enumerate(names) if _is_linear(n) or n == "scale"]
-    non = [i for i in range(len(names)) if i not in lin]
-    constrained = rm.constrained and not fit_mu
-    t = rm.constraint_target
-
-    def project(x):
-        x = x.copy()
-        x[lin] = 0.0
-        r0, J = rm(x)
-        a = None
-        tt = 0.0
-        if constrained:
-            c0, g = rm.constraint(x)
-            a, tt = g[lin], t - c0
-        sol = constrained_lstsq(J[:, lin], -r0, a, tt)
-        x[lin] = sol.c
-        return x, sol
-
-    x, sol = project(np.asarray(x0, dtype=float))
-    out = {"condition": sol.condition, "rank": sol.rank, "nfev": 1, "success": True,
-           "status": 0, "message": "linear least squares (null-space QR + scaled SVD)",
-           "method": "constrained linear least squares"}
-    if non:
-        k = None
-        if constrained:
-            _, g = rm.constraint(x)
-            k = lin[int(np.argmax(np.abs(g[lin] * np.where(x[lin] == 0, 1e-3, x[lin]))))]
-        free = [i for i in range(len(names)) if i != k]
-
-        def full(z):
-            xf = np.empty(len(names))
-            xf[free] = z
-            if k is not None:
-                xf[k] = 0.0
-                c0, g = rm.constraint(xf)
-                xf[k] = (t - c0) / g[k]
-            return xf
-
-        def fun(z):
-            return rm(full(z))[0]
-
-        def jac(z):
-            xf = full(z)
-            _, J = rm(xf)
-            Jr = J[:, free]
-            if k is not None:
-                _, g = rm.constraint(xf)
-                Jr = Jr - np.outer(J[:, k], g[free] / g[k])
-            return Jr
-
-        lo = np.array([bounds.get(names[i], (-np.inf, np.inf))[0] for i in free])
-        hi = np.array([bounds.get(names[i], (-np.inf, np.inf))[1] for i in free])
-        z0 = np.clip(x[free], lo, hi)
-        res = least_squares(fun, z0, jac=jac, bounds=(lo, hi), method="trf", x_scale="jac",
-                            ftol=1e-15, xtol=1e-15, gtol=1e-15, max_nfev=max_nfev)
-        x = full(res.x)
-        out.update(nfev=1 + int(res.nfev), success=bool(res.status > 0), status=int(res.status),
-                   message=str(res.message),
-                   method="variable-projection start + trust-region least squares "
-                          "(casadi Jacobian, consistency eliminated)")
-    r, J = rm(x)
-    out.update(x=x, r=r, J=J, cost=float(r @ r))
-    return out
-
-
-def _finish(template, rm, q, fit_mu, has_linear, shear_modulus):
-    """Build the fitted material (normalised if mu was fitted) and the standard errors."""
-    names = rm.names
-    values = dict(zip(names, q, strict=True))
-    r, J = rm(q)
-    # reduced Jacobian on the constraint manifold (null space of the constraint gradient)
-    if rm.constrained and not fit_mu:
-        _, g = rm.constraint(q)
-        Q, _ = np.linalg.qr(g.reshape(-1, 1), mode="complete")
-        Z = Q[:, 1:]
-    else:
-        Z = np.eye(len(names))
-    Jz = J @ Z
-    dof = r.size - Jz.shape[1]
-    s2 = float(r @ r) / dof if dof > 0 else np.nan
-    cov = s2 * Z @ np.linalg.pinv(Jz.T @ Jz) @ Z.T
-    se = np.sqrt(np.clip(np.diag(cov), 0.0, None))
-    stderr = dict(zip(names, se.tolist(), strict=True))
-    params = {n: float(v) for n, v in values.items() if n != "scale"}
-    mu_fit = shear_modulus
-    if fit_mu:
-        raw = template.with_parameters(strict=False, **params)
-        if has_linear:
-            # mu(q) = implied shear modulus of the raw coefficients (consistency: 1)
-            mu_fit, gmu = rm.constraint(q)
-            fitted = raw.normalized()
-            # delta method for p_i = q_i / mu(q) (linear names) and mu(q)
-            D = np.eye(len(names))
-            for i, n in enumerate(names):
-                if _is_linear(n):
-                    D[i] = D[i] / mu_fit - q[i] * gmu / mu_fit**2
-            D = np.vstack([D, gmu])
-            se_p = np.sqrt(np.clip(np.diag(D @ cov @ D.T), 0.0, None))
-            stderr = dict(zip([*names, "shear_modulus"], se_p.tolist(), strict=True))
-        else:
-            mu_fit = float(values["scale"])
-            fitted = raw
-            stderr["shear_modulus"] = stderr.pop("scale")
-    else:
-        fitted = template.with_parameters(strict=True, **params) if params else template
-    return fitted, mu_fit, stderr
 
 
 def _snaps(material, chi, stretch_max):
@@ -552,7 +355,7 @@ def drucker_check(material, stretch_max: float, n: int = 400):
         hi = hi_req
         if np.isfinite(jm):  # stay inside I1 - 3 < Jm along this mode
             grid = np.linspace(1.0, hi_req, 4000)
-            inside = _invariant_excess(grid, mode) < jm * (1 - 1e-6)
+            inside = invariant_excess(grid, mode) < jm * (1 - 1e-6)
             hi = float(grid[inside][-1])
         if mode == "equibiaxial":
             span = (1.0, hi)

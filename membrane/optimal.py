@@ -24,6 +24,14 @@ from typing import Literal
 import casadi as ca
 import numpy as np
 
+from .moves import (
+    _as_rest_state,
+    _finite_positive,
+    _omega,
+    equilibrium_voltage,
+    naive_step,
+    oscillation_amplitude,
+)
 from .simulate import simulate
 from .transcription import DirectCollocation, MultipleShooting, Transcription
 
@@ -40,84 +48,6 @@ __all__ = [
 Objective = Literal["effort", "smooth"]
 #: Output points per NLP interval in the re-simulation.
 _RESAMPLE = 10
-
-
-def _finite_positive(name: str, value: object, allow_none: bool = True) -> float | None:
-    if value is None and allow_none:
-        return None
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise TypeError(f"{name} must be a real number, got {value!r}")
-    value = float(value)
-    if not np.isfinite(value) or value <= 0.0:
-        raise ValueError(f"{name} must be finite and > 0, got {value}")
-    return value
-
-
-def equilibrium_voltage(membrane, stretch: float) -> float:
-    """Voltage ``phi >= 0`` that holds the membrane at rest at ``stretch`` (Eq. 5.8).
-
-    ``phi^2 = (du/dlam - 2 chi) / (2 lam^3)``.
-
-    Parameters
-    ----------
-    membrane : CircularMembrane
-        The actuator.
-    stretch : float
-        Equilibrium stretch, at or above the pre-stretch and below the lock-up.
-
-    Returns
-    -------
-    float
-        The nondimensional voltage.
-
-    Examples
-    --------
-    >>> import membrane as m
-    >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
-    >>> round(equilibrium_voltage(mem, mem.prestretch), 6)
-    0.0
-    """
-    lam = _finite_positive("stretch", stretch, allow_none=False)
-    if lam <= 1.0:
-        raise ValueError(f"stretch must be > 1, got {lam}")
-    lock = float(membrane.material.max_stretch)
-    if lam >= lock:
-        raise ValueError(f"stretch must be below the lock-up stretch {lock:.6g}, got {lam}")
-    phi2 = float(membrane.phi_squared(lam))
-    if phi2 < -1e-12:
-        raise ValueError(
-            f"stretch {lam} is below the pre-stretch {float(membrane.prestretch):.6g}: "
-            "no voltage >= 0 holds it at rest"
-        )
-    return float(np.sqrt(max(phi2, 0.0)))
-
-
-def _omega(membrane, stretch: float, phi: float | None = None) -> float:
-    """Undamped natural frequency about a rest state, from the Jacobian of the casadi ODE."""
-    if phi is None:
-        phi = equilibrium_voltage(membrane, stretch)
-    x = ca.SX.sym("x", 2)
-    p = ca.SX.sym("p")
-    A = ca.Function("A", [x, p], [ca.jacobian(membrane.ode(x, p), x)])
-    a = np.asarray(A([stretch, 0.0], phi), dtype=float)
-    stiffness = -a[1, 0]
-    if stiffness <= 0.0:
-        raise ValueError(
-            f"the equilibrium at stretch {stretch:.6g} is unstable (stiffness {stiffness:.3g}); "
-            "it has no natural frequency"
-        )
-    return float(np.sqrt(stiffness))
-
-
-def _as_rest_state(membrane, point, name: str) -> tuple[float, float]:
-    if hasattr(point, "stretch") and hasattr(point, "phi"):
-        return float(point.stretch), float(point.phi)
-    if isinstance(point, bool) or not isinstance(point, (int, float, np.floating, np.integer)):
-        raise TypeError(f"{name} must be an Equilibrium or a stretch, got {point!r}")
-    try:
-        return float(point), equilibrium_voltage(membrane, float(point))
-    except ValueError as err:
-        raise ValueError(f"{name}: {err}") from None
 
 
 def _interp(t, grid: np.ndarray, values: np.ndarray):
@@ -202,30 +132,6 @@ class OptimalVoltage:
     def plot(self, ax=None):
         """Plot stretch and voltage versus time; see :func:`optimal_voltage_plot`."""
         return optimal_voltage_plot(self, ax=ax)
-
-
-def oscillation_amplitude(stretch) -> float:
-    """Half the peak-to-peak value of a stretch history.
-
-    Parameters
-    ----------
-    stretch : array_like
-        Stretch samples (non-empty).
-
-    Returns
-    -------
-    float
-        ``(max - min) / 2``.
-
-    Examples
-    --------
-    >>> oscillation_amplitude([1.0, 1.5, 0.5])
-    0.5
-    """
-    s = np.asarray(stretch, dtype=float)
-    if s.size == 0:
-        raise ValueError("stretch history is empty")
-    return float(0.5 * (s.max() - s.min()))
 
 
 def _objective_value(kind: str, Phi: ca.MX, V: ca.MX, h: ca.MX):
@@ -460,38 +366,6 @@ def _resimulate(membrane, grid, phi, lam_s, phi_t, lam_t, settle):
         ]
     )
     return t, x, terminal
-
-
-def naive_step(membrane, start, target, t_final: float):
-    """Step the voltage from the start equilibrium straight to the target's voltage.
-
-    The undamped membrane then oscillates about the target without decay; measure it
-    with :func:`oscillation_amplitude` on ``result.stretch``.
-
-    Parameters
-    ----------
-    membrane : CircularMembrane
-        The actuator.
-    start, target : Equilibrium or float
-        Rest states (see :func:`optimal_voltage`).
-    t_final : float
-        Simulated time (tau).
-
-    Returns
-    -------
-    The result of :func:`membrane.simulate.simulate`.
-
-    Examples
-    --------
-    >>> import membrane as m
-    >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
-    >>> oscillation_amplitude(naive_step(mem, mem.prestretch, 1.4, 20.0).stretch) > 0.05
-    True
-    """
-    lam_s, _ = _as_rest_state(membrane, start, "start")
-    _, phi_t = _as_rest_state(membrane, target, "target")
-    t_final = _finite_positive("t_final", t_final, allow_none=False)
-    return simulate(membrane, phi_t, t_final, x0=[lam_s, 0.0])
 
 
 def optimal_voltage_plot(result: OptimalVoltage, ax=None):
