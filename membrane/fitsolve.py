@@ -24,7 +24,7 @@ _NEW_EXPONENTS = {
     "Ogden": (-2.0, 1.0, 4.0, 8.0, 12.0, 20.0),
     "LopezPamies": (0.5, 2.0, 3.0, 5.0, 8.0, 12.0),
 }
-_ALPHA_MAX = 30.0
+_ALPHA_MAX = 60.0  # |alpha| bound: lam^60 stays finite for any stretch before lock-up
 _EXPLORE_NFEV = 150
 
 

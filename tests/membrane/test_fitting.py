@@ -277,3 +277,13 @@ def test_symbolic_residual_matches_numeric_material(material):
     assert J.shape == (lam.size, len(names))
     # the consistency derived from the energy (implied shear modulus) is satisfied: 1
     assert rm.constraint(x)[0] == pytest.approx(1.0, rel=1e-12)
+
+
+@pytest.mark.parametrize("cls", [m.Ogden, m.LopezPamies], ids=lambda c: c.__name__)
+def test_fig_5_7_four_terms_improve_on_three_near_lockup(cls):
+    # Fig. 5.7 (data to stretch 8): "increasing the number of terms from three to four
+    # improves the precision".  Measured RMS: Ogden 0.239 -> 0.0228, Lopez-Pamies 0.274 -> 0.031
+    lam, phi = gent_voltage_data(8.0)
+    three, four = (fit(cls(n_terms=n), phi=phi, stretch=lam, chi=CHI) for n in (3, 4))
+    assert four.rms < three.rms / 5
+    assert four.relative_rms < 1e-3
