@@ -279,6 +279,7 @@ def test_symbolic_residual_matches_numeric_material(material):
     assert rm.constraint(x)[0] == pytest.approx(1.0, rel=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("cls", [m.Ogden, m.LopezPamies], ids=lambda c: c.__name__)
 def test_fig_5_7_four_terms_improve_on_three_near_lockup(cls):
     # Fig. 5.7 (data to stretch 8): "increasing the number of terms from three to four
