@@ -184,6 +184,10 @@ def fit(
     >>> round(res.material.Jm, 6)
     138.8
     """
+    from .hyperelastic import Material
+
+    if not isinstance(material, Material):
+        raise TypeError(f"material must be a membrane.Material template, got {material!r}")
     lam = _array("stretch", stretch, positive=True)
     if (phi is None) == (stress is None):
         raise ValueError("give exactly one of phi (voltage data) and stress (test data)")

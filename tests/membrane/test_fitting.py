@@ -235,6 +235,11 @@ def test_bad_data_raise(kwargs, match):
         fit(m.Yeoh(n_terms=3), **kwargs)
 
 
+def test_non_material_template_raises():
+    with pytest.raises(TypeError, match="membrane.Material"):
+        fit("gent", phi=PHI, stretch=LAM, chi=1.0)
+
+
 def test_data_past_lockup_raise():
     lam = np.linspace(1.3, 7.0, 10)  # I1 - 3 = 95 at stretch 7
     with pytest.raises(ValueError, match="past the lock-up of Gent"):
