@@ -175,7 +175,8 @@ class ResidualModel:
         lam = ca.SX.sym("lam")
         resp = ca.Function("resp", [lam, q], [_response(mat, lam, mode)])
         scale = q[len(free)] if extra_scale else 1.0
-        R = ca.vertcat(*[resp(float(x), q) for x in stretch]) * scale - ca.DM(target)
+        lam_row = ca.DM(np.asarray(stretch, dtype=float)).T
+        R = resp.map(lam_row.numel())(lam_row, q).T * scale - ca.DM(target)
         cons = _shear_ratio(mat)
         self.constraint_target = 1.0
         self.q = q
