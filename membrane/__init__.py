@@ -85,3 +85,38 @@ __all__ += [
     "hybrid_profile_plot",
 ]
 # --- end membrane hybrid actuator ---
+
+# --- membrane studies (issue 8) ---
+from .feedback import (  # noqa: E402
+    ClosedLoopResult,
+    PDController,
+    pd_design,
+    simulate_closed_loop,
+)
+from .fitting import FitResult, drucker_check, fit  # noqa: E402
+from .optimal import (  # noqa: E402
+    OptimalVoltage,
+    equilibrium_voltage,
+    naive_step,
+    optimal_voltage,
+    oscillation_amplitude,
+)
+from .transcription import DirectCollocation, MultipleShooting  # noqa: E402
+
+__all__ += [
+    "ClosedLoopResult",
+    "DirectCollocation",
+    "FitResult",
+    "MultipleShooting",
+    "OptimalVoltage",
+    "PDController",
+    "drucker_check",
+    "equilibrium_voltage",
+    "fit",
+    "naive_step",
+    "optimal_voltage",
+    "oscillation_amplitude",
+    "pd_design",
+    "simulate_closed_loop",
+]
+# --- end membrane studies ---
