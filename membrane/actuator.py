@@ -26,6 +26,7 @@ import casadi as ca
 import numpy as np
 import scipy.constants
 
+from ._checks import finite_array
 from .hyperelastic import Material
 from .materials import Gent
 
@@ -112,27 +113,28 @@ class MembraneScales:
 
     def phi(self, volts: Any) -> Any:
         """Nondimensional voltage phi from volts."""
-        return np.asarray(volts, dtype=float) / self.voltage
+        return finite_array("MembraneScales.phi", "volts", volts) / self.voltage
 
     def volts(self, phi: Any) -> Any:
         """Volts from the nondimensional voltage phi."""
-        return np.asarray(phi, dtype=float) * self.voltage
+        return finite_array("MembraneScales.volts", "phi", phi) * self.voltage
 
     def chi(self, load: Any) -> Any:
         """Nondimensional load chi from the radial load P (N)."""
-        return np.asarray(load, dtype=float) / self.force
+        return finite_array("MembraneScales.chi", "load", load) / self.force
 
     def load(self, chi: Any) -> Any:
         """Radial load P (N) from chi."""
-        return float(chi) * self.force if np.ndim(chi) == 0 else np.asarray(chi) * self.force
+        arr = finite_array("MembraneScales.load", "chi", chi)
+        return float(arr) * self.force if arr.ndim == 0 else arr * self.force
 
     def tau(self, seconds: Any) -> Any:
         """Nondimensional time tau from seconds."""
-        return np.asarray(seconds, dtype=float) / self.time
+        return finite_array("MembraneScales.tau", "seconds", seconds) / self.time
 
     def seconds(self, tau: Any) -> Any:
         """Seconds from nondimensional time tau."""
-        return np.asarray(tau, dtype=float) * self.time
+        return finite_array("MembraneScales.seconds", "tau", tau) * self.time
 
 
 @dataclass(frozen=True)
@@ -150,6 +152,13 @@ class Elastomer:
     Jm: float  # Gent limiting invariant (-)
     relative_permittivity: float  # (-)
     density: float  # kg/m^3
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str):
+            raise TypeError(f"Elastomer: name must be a str, got {self.name!r}")
+        for name in ("shear_modulus", "Jm", "relative_permittivity", "density"):
+            object.__setattr__(self, name, _real("Elastomer", name, getattr(self, name),
+                                                 positive=True))
 
     @property
     def permittivity(self) -> float:
@@ -257,6 +266,11 @@ class CircularMembrane:
         >>> round(mem.chi, 3), round(mem.load, 3)  # Sec. 5.7.1
         (2.043, 1.379)
         """
+        if not isinstance(material, Material):
+            raise TypeError(
+                f"CircularMembrane.from_physical: material must be a membrane.Material, got "
+                f"{material!r}"
+            )
         scales = MembraneScales(shear_modulus, permittivity, density, thickness, radius)
         if (load is None) == (prestretch is None):
             raise ValueError(
@@ -271,6 +285,11 @@ class CircularMembrane:
             if prestretch < 1:
                 raise ValueError(
                     f"from_physical: prestretch must be >= 1 (tensile load), got {prestretch!r}"
+                )
+            if not prestretch < material.max_stretch:
+                raise ValueError(
+                    f"from_physical: prestretch must be below the lock-up stretch "
+                    f"{material.max_stretch:.6g} of {material!r}, got {prestretch!r}"
                 )
             chi = 0.5 * float(material.material_function(prestretch))
         return cls(material, chi=chi, eta=scales.eta, damping=damping, scales=scales)
@@ -356,18 +375,19 @@ class CircularMembrane:
 
     def equilibrium_residual(self, stretch: Any, phi: Any) -> Any:
         """Residual ``du/dlam - 2 phi^2 lam^3 - 2 chi`` of Eq. 5.8 (vectorised)."""
+        self.material.check_stretch(stretch)
         lam = np.asarray(stretch, dtype=float)
-        self.material.check_stretch(lam)
-        ph = np.broadcast_to(np.asarray(phi, dtype=float), lam.shape)
+        ph = np.broadcast_to(finite_array("equilibrium_residual", "phi", phi), lam.shape)
         out = self.residual(lam.reshape(1, -1), ph.reshape(1, -1), self.chi)[0]
         res = np.asarray(out).reshape(lam.shape)
         return float(res) if res.ndim == 0 else res
 
     def stiffness(self, stretch: Any, phi: Any) -> Any:
         """Linearised stiffness ``2 dr/dlam = 2 d2u/dlam2 - 12 phi^2 lam^2`` (> 0: stable)."""
+        self.material.check_stretch(stretch)
         lam = np.asarray(stretch, dtype=float)
-        self.material.check_stretch(lam)
-        return 2 * self.material.material_stiffness(lam) - 12 * np.asarray(phi) ** 2 * lam**2
+        phi = finite_array("stiffness", "phi", phi)
+        return 2 * self.material.material_stiffness(lam) - 12 * phi**2 * lam**2
 
     def phi_squared(self, stretch: Any) -> Any:
         """Explicit equilibrium branch ``phi^2 = (du/dlam - 2 chi)/(2 lam^3)`` (Eq. 5.8)."""
@@ -376,14 +396,23 @@ class CircularMembrane:
 
     def energy(self, state: Any, phi: float) -> Any:
         """Total energy ``(1/2) m lam'^2 + V`` at states of shape (2,) or (2, n)."""
-        x = np.asarray(state, dtype=float).reshape(2, -1)
+        x = finite_array("CircularMembrane.energy", "state", state)
+        if x.ndim not in (1, 2) or x.shape[0] != 2:
+            raise ValueError(
+                f"CircularMembrane.energy: state must have shape (2,) or (2, n) "
+                f"([stretch, rate]), got shape {x.shape}"
+            )
+        self.material.check_stretch(x[0])
+        phi = _real("CircularMembrane.energy", "phi", phi)
+        x = x.reshape(2, -1)
         e = np.asarray(self._casadi["energy"](x, phi)[0]).ravel()
         return float(e[0]) if np.ndim(state) == 1 else e
 
     def potential(self, stretch: Any, phi: float) -> Any:
         """Potential ``V = 2u - phi^2 lam^4 - 4 chi lam`` (vectorised)."""
+        self.material.check_stretch(stretch)
         lam = np.asarray(stretch, dtype=float)
-        self.material.check_stretch(lam)
+        phi = finite_array("CircularMembrane.potential", "phi", phi)
         return 2 * self.material.strain_energy(lam) - phi**2 * lam**4 - 4 * self.chi * lam
 
     @functools.cached_property

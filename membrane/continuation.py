@@ -40,6 +40,8 @@ import casadi as ca
 import numpy as np
 from tqdm.auto import tqdm
 
+from ._checks import finite_array, flag, integer, is_real, optional_callable, real
+
 __all__ = ["ContinuationFold", "ContinuationResult", "StopReason", "continuation"]
 
 StopReason = Literal["p_bounds", "x_bounds", "stop", "max_steps", "step_min", "newton"]
@@ -276,23 +278,52 @@ def continuation(
     >>> [round(f.p, 10) for f in res.folds]
     [0.3849001795, -0.3849001795]
     """
-    x0 = np.atleast_1d(np.asarray(x0, dtype=float)).ravel()
+    owner = "continuation"
+    x0 = np.atleast_1d(finite_array(owner, "x0", x0)).ravel()
     n = x0.size
     system = _System(F, n)
-    for name, val in (("p0", p0), ("step", step), ("step_min", step_min), ("step_max", step_max)):
-        if not math.isfinite(float(val)):
-            raise ValueError(f"continuation: {name} must be finite, got {val!r}")
+    p0 = real(owner, "p0", p0)
+    step = real(owner, "step", step)
+    step_min = real(owner, "step_min", step_min)
+    step_max = real(owner, "step_max", step_max)
     if not (0 < step_min <= step <= step_max):
         raise ValueError(
             f"continuation: need 0 < step_min <= step <= step_max, got {step_min}, {step}, "
             f"{step_max}"
         )
-    if direction not in (1, -1):
+    if direction not in (1, -1) or isinstance(direction, bool):
         raise ValueError(f"continuation: direction must be 1 or -1, got {direction!r}")
-    if not np.all(np.isfinite(x0)):
-        raise ValueError(f"continuation: x0 must be finite, got {x0!r}")
-    lo = np.full(n, -np.inf) if x_bounds is None else np.asarray(x_bounds[0], dtype=float)
-    hi = np.full(n, np.inf) if x_bounds is None else np.asarray(x_bounds[1], dtype=float)
+    max_steps = integer(owner, "max_steps", max_steps, minimum=1)
+    max_newton = integer(owner, "max_newton", max_newton, minimum=1)
+    tol = real(owner, "tol", tol, positive=True)
+    max_angle = real(owner, "max_angle", max_angle, positive=True, at_most=math.pi)
+    locate_folds = flag(owner, "locate_folds", locate_folds)
+    progress = flag(owner, "progress", progress, optional=True)
+    stability = optional_callable(owner, "stability", stability)
+    stop = optional_callable(owner, "stop", stop)
+    if not (isinstance(p_bounds, Sequence) and len(p_bounds) == 2
+            and all(is_real(b) and not math.isnan(b) for b in p_bounds)
+            and p_bounds[0] <= p_bounds[1]):
+        raise ValueError(
+            f"continuation: p_bounds must be (p_min, p_max) with p_min <= p_max (infinite "
+            f"allowed, not NaN), got {p_bounds!r}"
+        )
+    if x_bounds is None:
+        lo, hi = np.full(n, -np.inf), np.full(n, np.inf)
+    else:
+        try:
+            lo, hi = (np.asarray(b, dtype=float).ravel() for b in x_bounds)
+        except (TypeError, ValueError):
+            raise TypeError(
+                f"continuation: x_bounds must be (lower, upper), each {n} numbers, got "
+                f"{x_bounds!r}"
+            ) from None
+        if lo.shape != (n,) or hi.shape != (n,) or np.any(np.isnan(lo)) or np.any(
+                np.isnan(hi)) or np.any(lo > hi):
+            raise ValueError(
+                f"continuation: x_bounds must be (lower, upper), each {n} numbers (not NaN) "
+                f"with lower <= upper, got {x_bounds!r}"
+            )
 
     # correct the initial point at fixed p0
     y = np.concatenate([x0, [float(p0)]])

@@ -21,6 +21,7 @@ from typing import Literal
 import numpy as np
 from scipy.optimize import brentq
 
+from ._checks import real
 from .actuator import CircularMembrane
 
 __all__ = ["DEFAULT_STRETCH_MAX", "Equilibrium", "Fold", "FoldKind", "equilibria", "folds"]
@@ -85,9 +86,7 @@ def stretch_range(membrane: CircularMembrane, stretch_max: float | None = None) 
     lock = membrane.max_stretch
     top = lock * (1 - LOCKUP_MARGIN) if math.isfinite(lock) else DEFAULT_STRETCH_MAX
     if stretch_max is not None:
-        if not (math.isfinite(stretch_max) and stretch_max > 1):
-            raise ValueError(f"stretch_max must be finite and > 1, got {stretch_max!r}")
-        top = min(top, float(stretch_max))
+        top = min(top, real("", "stretch_max", stretch_max, above=1.0))
     return 1.0, top
 
 

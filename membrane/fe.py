@@ -35,6 +35,7 @@ from typing import Any, Literal
 import numpy as np
 from scipy.sparse.linalg import MatrixRankWarning
 
+from ._checks import finite_array, instance, integer, real
 from .actuator import VHB4910
 
 __all__ = ["FEModel", "FEResult", "fe_annulus_force", "fe_plot", "fe_voltage_sweep"]
@@ -163,6 +164,7 @@ def fe_plot(result: FEResult, ax: Any = None) -> Any:
     """
     import matplotlib.pyplot as plt
 
+    instance("fe_plot", "result", result, FEResult, "a membrane.fe.FEResult")
     if ax is None:
         _, ax = plt.subplots()
     ax.plot(result.active_stretch, result.voltage / 1e3, "D", mfc="none",
@@ -208,6 +210,19 @@ def _check(dx: Any, x: Any, f: Any, xtol: float, ftol: float, dof1: Any = None,
     f = np.asarray(f.todense() if hasattr(f, "todense") else f).ravel()
     fnorm = float(np.linalg.norm(f[dof1]) / (scale + np.linalg.norm(f[dof0])))
     return xnorm, fnorm, fnorm < ftol and xnorm < xtol
+
+
+def _check_common(material: Any, prestretch: Any, bulk: Any, sizes: dict[str, Any]) -> float:
+    """Validate the shared FE inputs; returns the bulk modulus over mu."""
+    _jm(material)
+    real("membrane.fe", "prestretch", prestretch, above=1.0)
+    if not prestretch < material.max_stretch:
+        raise ValueError(f"membrane.fe: prestretch must be below the lock-up stretch "
+                         f"{material.max_stretch:.6g}, got {prestretch!r}")
+    for name, value in sizes.items():
+        real("membrane.fe", name, value, positive=True)
+    return INCOMPRESSIBLE_BULK if bulk is None else real("membrane.fe", "bulk (over mu)", bulk,
+                                                        positive=True)
 
 
 def _phi2(voltage: float, shear_modulus: float, permittivity: float, thickness: float) -> float:
@@ -265,20 +280,16 @@ def fe_voltage_sweep(
     na, np_, nz = _check_elements(elements)
     if model not in ("hybrid", "single"):
         raise ValueError(f"membrane.fe: model must be 'hybrid' or 'single', got {model!r}")
-    if not (isinstance(prestretch, (int, float)) and prestretch > 1):
-        raise ValueError(f"membrane.fe: prestretch must be > 1, got {prestretch!r}")
+    kappa = _check_common(material, prestretch, bulk, {
+        "shear_modulus": shear_modulus, "permittivity": permittivity, "thickness": thickness,
+        "active_radius": active_radius, "ring_radius": ring_radius, "max_step": max_step})
     if model == "hybrid" and (np_ < 1 or not ring_radius > active_radius):
         raise ValueError(
             f"membrane.fe: the hybrid model needs passive elements >= 1 and ring_radius > "
             f"active_radius, got elements={elements!r}, ring_radius={ring_radius!r}")
-    kappa = INCOMPRESSIBLE_BULK if bulk is None else float(bulk)
-    if not (math.isfinite(kappa) and kappa > 0):
-        raise ValueError(f"membrane.fe: bulk must be > 0 (over mu), got {bulk!r}")
-    if not (isinstance(max_step, (int, float)) and max_step > 0):
-        raise ValueError(f"membrane.fe: max_step must be > 0 V, got {max_step!r}")
-    volts = np.asarray(voltages, dtype=float)
-    if volts.ndim != 1 or volts.size == 0 or not np.all(np.isfinite(volts)) or np.any(
-            volts < 0) or np.any(np.diff(volts) < 0):
+    max_cuts = integer("membrane.fe", "max_cuts", max_cuts, minimum=0)
+    volts = finite_array("membrane.fe", "voltages", voltages, ndim=1)
+    if volts.size == 0 or np.any(volts < 0) or np.any(np.diff(volts) < 0):
         raise ValueError(f"membrane.fe: voltages must be finite, >= 0 and increasing, got "
                          f"{voltages!r}")
     r1 = active_radius / prestretch * 1e3  # mm, undeformed
@@ -404,12 +415,17 @@ def fe_annulus_force(
     fem = _felupe()
     jm = _jm(material)
     if not (isinstance(elements, tuple) and len(elements) == 2 and all(
-            isinstance(e, int) and e >= 1 for e in elements)):
+            isinstance(e, int) and not isinstance(e, bool) and e >= 1 for e in elements)):
         raise ValueError(f"membrane.fe: elements must be (radial >= 1, thickness >= 1), "
                          f"got {elements!r}")
-    if not (isinstance(active_stretch, (int, float)) and active_stretch > 0):
-        raise ValueError(f"membrane.fe: active_stretch must be > 0, got {active_stretch!r}")
-    kappa = INCOMPRESSIBLE_BULK if bulk is None else float(bulk)
+    kappa = _check_common(material, prestretch, bulk, {
+        "shear_modulus": shear_modulus, "thickness": thickness, "active_radius": active_radius,
+        "ring_radius": ring_radius, "active_stretch": active_stretch})
+    if not ring_radius > active_radius:
+        raise ValueError(f"membrane.fe: ring_radius must be larger than active_radius "
+                         f"({active_radius!r} m), got {ring_radius!r} m")
+    material.check_stretch(active_stretch)
+    ramp = integer("membrane.fe", "ramp", ramp, minimum=1)
     r1, r2 = active_radius / prestretch * 1e3, ring_radius / prestretch * 1e3
     half = thickness * 1e3 / 2
     radii = _graded(r1, r2, elements[0], 8.0)

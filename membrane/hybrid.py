@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 from scipy.optimize import brentq
 
+from ._checks import real
 from .actuator import VHB4910
 from .hybrid_bvp import Annulus, AnnulusFailure
 from .hybrid_results import HybridBranch, HybridPoint, HybridProfile
@@ -104,7 +105,11 @@ class HybridMembrane:
                 f"HybridMembrane: ring_radius must be larger than active_radius "
                 f"({self.active_radius!r} m), got {self.ring_radius!r} m"
             )
-        self.material.check_stretch(self.prestretch)
+        if not self.prestretch < self.material.max_stretch:
+            raise ValueError(
+                f"HybridMembrane: prestretch must be below the lock-up stretch "
+                f"{self.material.max_stretch:.6g} of {self.material!r}, got {self.prestretch!r}"
+            )
 
     @classmethod
     def from_physical(cls, material: Any, *, prestretch: float, shear_modulus: float,
@@ -240,7 +245,8 @@ class HybridMembrane:
         (6.54, 3.14)
         """
         for name, val, hi in (("step", step, 0.2), ("overshoot", overshoot, 10.0)):
-            if not (isinstance(val, (int, float)) and 0 < val <= hi):
+            val = real("branch", name, val)
+            if not 0 < val <= hi:
                 raise ValueError(f"branch: {name} must be in (0, {hi}], got {val!r}")
         lam0 = self.prestretch
         h = step * lam0

@@ -32,6 +32,8 @@ import casadi as ca
 import numpy as np
 from scipy.integrate import solve_bvp
 
+from ._checks import finite_array, integer, real
+
 __all__ = ["Annulus", "AnnulusFailure"]
 
 #: CVODES tolerances of the shooting integrator.
@@ -63,8 +65,11 @@ class Annulus:
     """
 
     def __init__(self, material: Any, ratio: float) -> None:
+        if not (callable(getattr(material, "energy", None))
+                and callable(getattr(material, "check_stretch", None))):
+            raise TypeError(f"Annulus: material must be a membrane.Material, got {material!r}")
         self.material = material
-        self.ratio = float(ratio)
+        self.ratio = real("Annulus", "ratio", ratio, above=1.0)
         self.length = math.log(self.ratio)
 
     def __getstate__(self) -> dict[str, Any]:
@@ -100,13 +105,20 @@ class Annulus:
 
     def stress(self, lam_r: Any, lam_t: Any) -> tuple[np.ndarray, ...]:
         """Nominal stresses and stiffnesses ``(s_r, s_t, W_rr, W_rt)`` over mu (vectorised)."""
+        self.material.check_stretch(lam_r, lam_t)
         a, b = np.broadcast_arrays(np.asarray(lam_r, float), np.asarray(lam_t, float))
         out = self._fun["stress"](a.reshape(1, -1), b.reshape(1, -1))
         return tuple(np.asarray(o).reshape(a.shape) for o in out)
 
     def profile(self, lam_a: float, q: float, s: np.ndarray) -> np.ndarray:
         """State ``(lam_t, lam_r)`` at the points ``s`` (ascending from 0), shape (2, len(s))."""
-        s = np.asarray(s, float)
+        lam_a, q = self._start("Annulus.profile", lam_a, q)
+        s = finite_array("Annulus.profile", "s", s, ndim=1)
+        if s.size < 2 or s[0] != 0 or np.any(np.diff(s) <= 0):
+            raise ValueError(
+                f"Annulus.profile: s must be at least 2 strictly increasing points from 0, "
+                f"got {s!r}"
+            )
         key = tuple(s)
         grid = self._grids.get(key)
         if grid is None:
@@ -118,6 +130,12 @@ class Annulus:
         except RuntimeError as exc:
             raise AnnulusFailure(f"annulus integration failed at lam_a={lam_a!r}: {exc}") from None
         return np.column_stack([[lam_a, q], yf])
+
+    def _start(self, owner: str, lam_a: Any, q: Any) -> tuple[float, float]:
+        lam_a = real(owner, "lam_a", lam_a, positive=True)
+        q = real(owner, "q", q, positive=True)
+        self.material.check_stretch(q, lam_a)
+        return lam_a, q
 
     # ---------------------------------------------------------------- shooting
     def _end(self, lam_a: float, q: float) -> tuple[np.ndarray, np.ndarray] | None:
@@ -148,16 +166,23 @@ class Annulus:
         Raises
         ------
         AnnulusFailure
-            If no admissible solution is found from the start ``q0``.
+            If no admissible solution is found from the start ``q0``, or the
+            solution is at or past the lock-up at the interface or at the ring.
         """
-        q = float(q0)
+        lam_a = real("Annulus.shoot", "lam_a", lam_a, positive=True)
+        prestretch = real("Annulus.shoot", "prestretch", prestretch, positive=True)
+        q0 = real("Annulus.shoot", "q0", q0)
+        tol = real("Annulus.shoot", "tol", tol, positive=True)
+        self.material.check_stretch(lam_a)
+        self.material.check_stretch(prestretch)
+        q = q0
         cur = self._end(lam_a, q)
         if cur is None:
             raise AnnulusFailure(f"annulus: start q0={q0!r} is not admissible at lam_a={lam_a!r}")
         for _ in range(60):
             g = cur[0][0] - prestretch
             if abs(g) <= tol * max(1.0, prestretch):
-                return q, float(-cur[1][0, 0] / cur[1][0, 1])
+                return self._admissible(lam_a, q, cur)
             dq = -g / cur[1][0, 1]
             for _ in range(30):
                 trial = self._end(lam_a, q + dq)
@@ -166,13 +191,24 @@ class Annulus:
                 dq *= 0.5
             else:  # no decrease: accept at the integrator's noise floor, else fail
                 if abs(g) <= 1e-10 * max(1.0, prestretch):
-                    return q, float(-cur[1][0, 0] / cur[1][0, 1])
+                    return self._admissible(lam_a, q, cur)
                 break
             q, cur = q + dq, trial
         raise AnnulusFailure(
             f"annulus shooting did not converge at lam_a={lam_a!r} (last q={q!r}); the state "
             "is near the lock-up or lam_r -> 0"
         )
+
+    def _admissible(self, lam_a: float, q: float,
+                    cur: tuple[np.ndarray, np.ndarray]) -> tuple[float, float]:
+        """``(q, dq/dlam_a)`` after checking the lock-up at both edges of the annulus."""
+        (lam_t_end, lam_r_end), jac = cur
+        try:
+            self.material.check_stretch(np.array([q, lam_r_end]), np.array([lam_a, lam_t_end]))
+        except ValueError as exc:
+            raise AnnulusFailure(f"annulus solution at lam_a={lam_a!r} is inadmissible: "
+                                 f"{exc}") from None
+        return q, float(-jac[0, 0] / jac[0, 1])
 
     # ----------------------------------------------------------- collocation
     def solve_collocation(self, lam_a: float, prestretch: float, guess: np.ndarray | None = None,
@@ -182,6 +218,18 @@ class Annulus:
         ``guess`` is the state ``(lam_t, lam_r)`` at ``nodes`` equally spaced points;
         the default is the linear interpolation between the two boundary values.
         """
+        owner = "Annulus.solve_collocation"
+        lam_a = real(owner, "lam_a", lam_a, positive=True)
+        prestretch = real(owner, "prestretch", prestretch, positive=True)
+        self.material.check_stretch(lam_a)
+        self.material.check_stretch(prestretch)
+        nodes = integer(owner, "nodes", nodes, minimum=2)
+        tol = real(owner, "tol", tol, positive=True)
+        if guess is not None:
+            guess = finite_array(owner, "guess", guess)
+            if guess.shape != (2, nodes):
+                raise ValueError(f"{owner}: guess must have shape (2, nodes) = (2, {nodes}), got "
+                                 f"{guess.shape}")
         s = np.linspace(0.0, self.length, nodes)
         if guess is None:
             guess = np.vstack([np.linspace(lam_a, prestretch, nodes),

@@ -8,6 +8,8 @@ from typing import Any
 
 import numpy as np
 
+from ._checks import instance, integer
+
 __all__ = ["HybridBranch", "HybridPoint", "HybridProfile", "hybrid_plot", "hybrid_profile_plot"]
 
 
@@ -157,7 +159,10 @@ class HybridBranch:
 
     def plot_profiles(self, ax: Any = None, count: int = 5) -> Any:
         """Profiles lam_r, lam_t at ``count`` voltages of the stable taut branch (Fig. 5.14)."""
+        count = integer("HybridBranch.plot_profiles", "count", count, minimum=1)
         idx = np.flatnonzero(self.valid)
+        if idx.size == 0:
+            raise ValueError("HybridBranch.plot_profiles: the branch has no stable taut point")
         pick = idx[np.linspace(0, idx.size - 1, count).round().astype(int)]
         profiles = [
             HybridProfile(voltage=self.voltage[i], phi=self.phi[i], stretch=self.stretch[i],
@@ -218,6 +223,7 @@ def hybrid_plot(branch: HybridBranch, ax: Any = None) -> Any:
     """
     import matplotlib.pyplot as plt
 
+    instance("hybrid_plot", "branch", branch, HybridBranch, "a membrane.HybridBranch")
     if ax is None:
         _, ax = plt.subplots()
     kv = branch.voltage / 1e3
@@ -269,6 +275,10 @@ def hybrid_profile_plot(profiles: list[HybridProfile], ax: Any = None) -> Any:
     """
     import matplotlib.pyplot as plt
 
+    if not (isinstance(profiles, (list, tuple)) and profiles
+            and all(isinstance(p, HybridProfile) for p in profiles)):
+        raise TypeError(f"hybrid_profile_plot: profiles must be a non-empty list of "
+                        f"membrane.HybridProfile, got {profiles!r}")
     if ax is None:
         _, ax = plt.subplots()
     for i, p in enumerate(profiles):

@@ -20,11 +20,14 @@ from __future__ import annotations
 import abc
 import functools
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import casadi as ca
 import numpy as np
+
+from ._checks import real
 
 __all__ = ["Material", "invariants"]
 
@@ -148,6 +151,11 @@ class Material(abc.ABC):
         ...     float(m.Gent(Jm=138.8).strain_energy(2.0)), 6)
         True
         """
+        if not isinstance(parameters, Mapping):
+            raise TypeError(
+                f"{type(self).__name__}.parametric_energy: parameters must be a dict of "
+                f"values by name, got {parameters!r}"
+            )
         current: dict[str, Any] = dict(self.parameters)
         unknown = sorted(set(parameters) - set(current))
         if unknown:
@@ -233,7 +241,8 @@ class Material(abc.ABC):
                 f"{type(self).__name__}.with_parameters: unknown parameter(s) {unknown}; "
                 f"valid names are {sorted(current)}"
             )
-        current.update({k: float(v) for k, v in values.items()})
+        owner = f"{type(self).__name__}.with_parameters"
+        current.update({k: real(owner, k, v) for k, v in values.items()})
         return self._from_parameters(current, strict)
 
     # ------------------------------------------------------------------ lock-up

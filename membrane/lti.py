@@ -14,6 +14,7 @@ import casadi as ca
 import control
 import numpy as np
 
+from ._checks import instance, optional_name
 from .actuator import CircularMembrane
 from .equilibria import Equilibrium, _check_membrane
 
@@ -30,6 +31,15 @@ def _jacobians(membrane: CircularMembrane, stretch: float, phi: float) -> tuple[
     jac = ca.Function("membrane_ode_jacobian", [x, u], [ca.jacobian(f, x), ca.jacobian(f, u)])
     a, b = jac([stretch, 0.0], phi)
     return np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+
+
+def _check_equilibrium(owner: str, membrane: CircularMembrane, equilibrium: Any) -> None:
+    instance("", "equilibrium", equilibrium, Equilibrium, "a membrane.Equilibrium")
+    res = membrane.equilibrium_residual(equilibrium.stretch, equilibrium.phi)
+    if not abs(res) <= 1e-8 * max(1.0, abs(membrane.chi)):
+        raise ValueError(
+            f"{owner}: {equilibrium} is not an equilibrium of this membrane (residual {res:.3g})"
+        )
 
 
 def linearize(membrane: CircularMembrane, equilibrium: Equilibrium,
@@ -59,13 +69,8 @@ def linearize(membrane: CircularMembrane, equilibrium: Equilibrium,
     True
     """
     membrane = _check_membrane(membrane)
-    if not isinstance(equilibrium, Equilibrium):
-        raise TypeError(f"equilibrium must be a membrane.Equilibrium, got {equilibrium!r}")
-    res = membrane.equilibrium_residual(equilibrium.stretch, equilibrium.phi)
-    if not abs(res) <= 1e-8 * max(1.0, abs(membrane.chi)):
-        raise ValueError(
-            f"linearize: {equilibrium} is not an equilibrium of this membrane (residual {res:.3g})"
-        )
+    _check_equilibrium("linearize", membrane, equilibrium)
+    name = optional_name("linearize", "name", name)
     a, b = _jacobians(membrane, equilibrium.stretch, equilibrium.phi)
     return control.ss(a, b, np.eye(2), np.zeros((2, 1)), states=STATES, inputs=["phi"],
                       outputs=STATES, name=name or "membrane_lin")
@@ -82,7 +87,7 @@ def natural_frequency(membrane: CircularMembrane, equilibrium: Equilibrium) -> f
     membrane : CircularMembrane
         The actuator.
     equilibrium : Equilibrium
-        The equilibrium (stretch and voltage are used).
+        An equilibrium of ``membrane`` (its residual is checked).
 
     Returns
     -------
@@ -97,6 +102,7 @@ def natural_frequency(membrane: CircularMembrane, equilibrium: Equilibrium) -> f
     4.898979
     """
     membrane = _check_membrane(membrane)
+    _check_equilibrium("natural_frequency", membrane, equilibrium)
     lam = equilibrium.stretch
     k = float(membrane.stiffness(lam, equilibrium.phi))
     mass = 1 + (2 / 3) * membrane.eta**2 * lam**-6
@@ -142,5 +148,6 @@ def to_nlsys(membrane: CircularMembrane, name: str | None = None) -> control.Non
     (['stretch', 'rate'], ['phi'])
     """
     membrane = _check_membrane(membrane)
+    name = optional_name("to_nlsys", "name", name)
     return control.nlsys(_Update(membrane), _output, states=STATES, inputs=["phi"],
                          outputs=STATES, name=name or "membrane")

@@ -21,6 +21,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from ._checks import integer, real
 from .actuator import CircularMembrane
 from .continuation import continuation
 from .equilibria import DEFAULT_STRETCH_MAX, Fold, _check_membrane, folds
@@ -115,9 +116,7 @@ def _stretch_stop(membrane: CircularMembrane, stretch_max: float | None) -> floa
     lock = membrane.max_stretch
     top = lock - 1e-3 * (lock - 1) if math.isfinite(lock) else TRACE_STRETCH_MAX
     if stretch_max is not None:
-        if not (math.isfinite(stretch_max) and stretch_max > 1):
-            raise ValueError(f"trace: stretch_max must be finite and > 1, got {stretch_max!r}")
-        top = min(top, float(stretch_max))
+        top = min(top, real("trace", "stretch_max", stretch_max, above=1.0))
     return top
 
 
@@ -158,11 +157,14 @@ def trace(
     """
     membrane = _check_membrane(membrane)
     top = _stretch_stop(membrane, stretch_max)
+    step = real("trace", "step", step, positive=True)
+    step_max = real("trace", "step_max", step_max, positive=True)
+    max_steps = integer("trace", "max_steps", max_steps, minimum=1)
     if phi_max is None:
         exact = folds(membrane)
         phi_max = 1.5 * max(f.phi for f in exact) if exact else 1.0
-    elif not (math.isfinite(phi_max) and phi_max > 0):
-        raise ValueError(f"trace: phi_max must be finite and positive, got {phi_max!r}")
+    else:
+        phi_max = real("trace", "phi_max", phi_max, positive=True)
     F = _residual(membrane)
     res = membrane.residual
     result = continuation(
@@ -218,6 +220,10 @@ def fold_curve(
     True
     """
     membrane = _check_membrane(membrane)
+    step = real("fold_curve", "step", step, positive=True)
+    step_max = real("fold_curve", "step_max", step_max, positive=True)
+    if stretch_max is not None:
+        stretch_max = real("fold_curve", "stretch_max", stretch_max, above=1.0)
     try:
         c0, c1 = (float(c) for c in chi_range)
     except (TypeError, ValueError) as exc:

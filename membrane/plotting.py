@@ -10,6 +10,11 @@ from typing import Any
 
 import numpy as np
 
+from ._checks import instance
+from .hyperelastic import Material
+from .paths import EquilibriumPath, FoldCurve
+from .simulate import SimulationResult
+
 __all__ = [
     "equilibrium_path_plot",
     "fold_curve_plot",
@@ -47,6 +52,7 @@ def material_plot(material: Any, ax: Any = None, stretch: Any = None) -> Any:
     >>> import membrane as m
     >>> ax = material_plot(m.Gent(Jm=138.8))
     """
+    instance("material_plot", "material", material, Material, "a membrane.Material")
     ax = _axes(ax)
     if stretch is None:
         top = min(8.0, 0.995 * material.max_stretch)
@@ -89,6 +95,8 @@ def equilibrium_path_plot(path: Any, ax: Any = None) -> Any:
     >>> import membrane as m
     >>> ax = equilibrium_path_plot(m.trace(m.CircularMembrane(m.Gent(), chi=1.0)))
     """
+    instance("equilibrium_path_plot", "path", path, EquilibriumPath,
+             "a membrane.EquilibriumPath")
     ax = _axes(ax)
     first = {True: True, False: True}
     for run in _runs(path.stable):
@@ -130,6 +138,7 @@ def fold_curve_plot(curve: Any, ax: Any = None) -> Any:
     >>> import membrane as m
     >>> ax = fold_curve_plot(m.fold_curve(m.CircularMembrane(m.Gent(), chi=1.0), (0.5, 4.0)))
     """
+    instance("fold_curve_plot", "curve", curve, FoldCurve, "a membrane.FoldCurve")
     ax = _axes(ax)
     for kind, style in (("snap-through", "-"), ("snap-back", "--")):
         sel = curve.kind == kind
@@ -165,6 +174,8 @@ def simulation_plot(result: Any, ax: Any = None) -> Any:
     >>> res = m.simulate(m.CircularMembrane(m.Gent(), chi=1.0), 0.2, t_final=5.0)
     >>> ax = simulation_plot(res)
     """
+    instance("simulation_plot", "result", result, SimulationResult,
+             "a membrane.SimulationResult")
     ax = _axes(ax)
     ax.plot(result.t, result.stretch, color="k", label=r"stretch $\lambda$")
     ax.set_xlabel(r"time $\tau$ (-)")

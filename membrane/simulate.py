@@ -22,6 +22,7 @@ import casadi as ca
 import numpy as np
 from scipy.optimize import brentq
 
+from ._checks import integer, is_real
 from .actuator import CircularMembrane
 from .equilibria import _check_membrane, folds, stretch_range
 
@@ -83,14 +84,26 @@ def _positive(name: str, value: Any) -> float:
 def _samples(phi: Any, n_points: int, t_final: float) -> tuple[np.ndarray, np.ndarray]:
     if callable(phi):
         t = np.linspace(0.0, t_final, n_points)
-        values = np.array([float(phi(tt)) for tt in t])
+        values = np.empty(n_points)
+        for i, tt in enumerate(t):
+            v = phi(tt)
+            if not is_real(v) and not (isinstance(v, np.ndarray) and v.size == 1):
+                raise TypeError(
+                    f"phi(tau) must return a real number, got {v!r} at tau = {tt:.6g}"
+                )
+            values[i] = float(v)
     elif np.ndim(phi) == 0:
-        if isinstance(phi, bool) or not isinstance(phi, (int, float, np.floating, np.integer)):
+        if not is_real(phi):
             raise TypeError(f"phi must be a number, a callable or samples, got {phi!r}")
         t = np.linspace(0.0, t_final, n_points)
         values = np.full(n_points, float(phi))
     else:
-        values = np.asarray(phi, dtype=float).ravel()
+        try:
+            values = np.asarray(phi, dtype=float)
+        except (TypeError, ValueError):
+            raise TypeError(f"phi samples must be real numbers, got {phi!r}") from None
+        if values.ndim != 1:
+            raise ValueError(f"phi samples must be 1-dimensional, got shape {values.shape}")
         if values.size < 2:
             raise ValueError(f"phi samples need at least 2 values, got {values.size}")
         t = np.linspace(0.0, t_final, values.size)
@@ -144,14 +157,16 @@ def simulate(
     """
     membrane = _check_membrane(membrane)
     t_final = _positive("t_final", t_final)
-    if isinstance(n_points, bool) or not isinstance(n_points, int) or n_points < 2:
-        raise ValueError(f"n_points must be an int >= 2, got {n_points!r}")
+    n_points = integer("simulate", "n_points", n_points, minimum=2)
     _positive("rtol", rtol)
     _positive("atol", atol)
     t, values = _samples(phi, n_points, t_final)
     if x0 is None:
         x0 = np.array([membrane.prestretch, 0.0])
-    x0 = np.asarray(x0, dtype=float).ravel()
+    try:
+        x0 = np.asarray(x0, dtype=float).ravel()
+    except (TypeError, ValueError):
+        raise TypeError(f"x0 must be two real numbers [stretch, rate], got {x0!r}") from None
     if x0.shape != (2,) or not np.all(np.isfinite(x0)):
         raise ValueError(f"x0 must be two finite numbers [stretch, rate], got {x0!r}")
     membrane.material.check_stretch(x0[0])
