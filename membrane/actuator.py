@@ -26,7 +26,7 @@ import casadi as ca
 import numpy as np
 import scipy.constants
 
-from ._checks import finite_array
+from ._checks import finite_array, real
 from .hyperelastic import Material
 from .materials import Gent
 
@@ -40,20 +40,6 @@ __all__ = [
 
 #: Vacuum permittivity (F/m), CODATA (the dissertation rounds it to 8.854e-12, Sec. 5.5.3).
 EPSILON_0: float = scipy.constants.epsilon_0
-
-
-def _real(owner: str, name: str, value: Any, *, positive: bool = False,
-          nonnegative: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise TypeError(f"{owner}: {name} must be a real number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{owner}: {name} must be finite, got {value!r}")
-    if positive and value <= 0:
-        raise ValueError(f"{owner}: {name} must be positive (> 0), got {value!r}")
-    if nonnegative and value < 0:
-        raise ValueError(f"{owner}: {name} must be non-negative (>= 0), got {value!r}")
-    return value
 
 
 @dataclass(frozen=True)
@@ -88,7 +74,7 @@ class MembraneScales:
 
     def __post_init__(self) -> None:
         for name in ("shear_modulus", "permittivity", "density", "thickness", "radius"):
-            object.__setattr__(self, name, _real("MembraneScales", name, getattr(self, name),
+            object.__setattr__(self, name, real("MembraneScales", name, getattr(self, name),
                                                  positive=True))
 
     @property
@@ -157,7 +143,7 @@ class Elastomer:
         if not isinstance(self.name, str):
             raise TypeError(f"Elastomer: name must be a str, got {self.name!r}")
         for name in ("shear_modulus", "Jm", "relative_permittivity", "density"):
-            object.__setattr__(self, name, _real("Elastomer", name, getattr(self, name),
+            object.__setattr__(self, name, real("Elastomer", name, getattr(self, name),
                                                  positive=True))
 
     @property
@@ -212,11 +198,11 @@ class CircularMembrane:
             raise TypeError(
                 f"CircularMembrane: material must be a membrane.Material, got {self.material!r}"
             )
-        object.__setattr__(self, "chi", _real("CircularMembrane", "chi", self.chi,
+        object.__setattr__(self, "chi", real("CircularMembrane", "chi", self.chi,
                                               nonnegative=True))
-        object.__setattr__(self, "eta", _real("CircularMembrane", "eta", self.eta,
+        object.__setattr__(self, "eta", real("CircularMembrane", "eta", self.eta,
                                               nonnegative=True))
-        object.__setattr__(self, "damping", _real("CircularMembrane", "damping", self.damping,
+        object.__setattr__(self, "damping", real("CircularMembrane", "damping", self.damping,
                                                   nonnegative=True))
         if self.scales is not None and not isinstance(self.scales, MembraneScales):
             raise TypeError(f"CircularMembrane: scales must be MembraneScales, got {self.scales!r}")
@@ -278,10 +264,10 @@ class CircularMembrane:
                 f"got load={load!r}, prestretch={prestretch!r}"
             )
         if load is not None:
-            load = _real("from_physical", "load", load, nonnegative=True)
+            load = real("from_physical", "load", load, nonnegative=True)
             chi = float(scales.chi(load))
         else:
-            prestretch = _real("from_physical", "prestretch", prestretch)
+            prestretch = real("from_physical", "prestretch", prestretch)
             if prestretch < 1:
                 raise ValueError(
                     f"from_physical: prestretch must be >= 1 (tensile load), got {prestretch!r}"
@@ -403,7 +389,7 @@ class CircularMembrane:
                 f"([stretch, rate]), got shape {x.shape}"
             )
         self.material.check_stretch(x[0])
-        phi = _real("CircularMembrane.energy", "phi", phi)
+        phi = real("CircularMembrane.energy", "phi", phi)
         x = x.reshape(2, -1)
         e = np.asarray(self._casadi["energy"](x, phi)[0]).ravel()
         return float(e[0]) if np.ndim(state) == 1 else e

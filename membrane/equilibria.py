@@ -34,8 +34,19 @@ DEFAULT_STRETCH_MAX = 100.0
 LOCKUP_MARGIN = 1e-12
 
 
+class _AxialStretch:
+    """``axial_stretch`` of a point with an equibiaxial ``stretch`` (incompressibility)."""
+
+    stretch: float
+
+    @property
+    def axial_stretch(self) -> float:
+        """Thickness stretch ``1/lam^2`` (incompressibility)."""
+        return 1.0 / self.stretch**2
+
+
 @dataclass(frozen=True)
-class Equilibrium:
+class Equilibrium(_AxialStretch):
     """One equilibrium: nondimensional voltage, radial stretch and stability.
 
     ``stable`` is the sign of the linearised stiffness ``2 dr/dlam`` (positive: stable).
@@ -45,39 +56,20 @@ class Equilibrium:
     stretch: float
     stable: bool
 
-    @property
-    def axial_stretch(self) -> float:
-        """Thickness stretch ``1/lam^2`` (incompressibility)."""
-        return 1.0 / self.stretch**2
-
 
 @dataclass(frozen=True)
-class Fold:
+class Fold(_AxialStretch):
     """A fold (turning point) of the equilibrium curve: ``r = 0`` and ``dr/dlam = 0``."""
 
     phi: float
     stretch: float
     kind: FoldKind
 
-    @property
-    def axial_stretch(self) -> float:
-        """Thickness stretch ``1/lam^2``."""
-        return 1.0 / self.stretch**2
-
 
 def _check_membrane(membrane: object) -> CircularMembrane:
     if not isinstance(membrane, CircularMembrane):
         raise TypeError(f"membrane must be a CircularMembrane, got {membrane!r}")
     return membrane
-
-
-def _check_phi(phi: object) -> float:
-    if isinstance(phi, bool) or not isinstance(phi, (int, float, np.floating, np.integer)):
-        raise TypeError(f"phi must be a real number, got {phi!r}")
-    phi = float(phi)
-    if not math.isfinite(phi):
-        raise ValueError(f"phi must be finite, got {phi!r}")
-    return phi
 
 
 def stretch_range(membrane: CircularMembrane, stretch_max: float | None = None) -> tuple[float,
@@ -156,7 +148,7 @@ def equilibria(membrane: CircularMembrane, phi: float,
     [1.419, 2.924, 7.61]
     """
     membrane = _check_membrane(membrane)
-    phi = _check_phi(phi)
+    phi = real("equilibria", "phi", phi)
     lo, hi = stretch_range(membrane, stretch_max)
     crit = _critical_points(membrane, lo, hi)
     fold_fn = membrane._casadi["fold"]

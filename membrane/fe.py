@@ -162,11 +162,10 @@ def fe_plot(result: FEResult, ax: Any = None) -> Any:
     >>> fe_plot(r).get_ylabel()
     'voltage $\\\\Phi$ (kV)'
     """
-    import matplotlib.pyplot as plt
+    from .plotting import _axes
 
     instance("fe_plot", "result", result, FEResult, "a membrane.fe.FEResult")
-    if ax is None:
-        _, ax = plt.subplots()
+    ax = _axes(ax)
     ax.plot(result.active_stretch, result.voltage / 1e3, "D", mfc="none",
             label=f"felupe {result.model}, bulk {result.bulk:g} mu")
     ax.set_xlabel(r"active stretch $\lambda$ (-)")

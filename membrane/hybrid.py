@@ -40,10 +40,8 @@ _PROFILE_POINTS = 121
 
 
 def _positive(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise TypeError(f"HybridMembrane: {name} must be a real number, got {value!r}")
-    value = float(value)
-    if not (math.isfinite(value) and value > 0):
+    value = real("HybridMembrane", name, value)
+    if not value > 0:
         raise ValueError(f"HybridMembrane: {name} must be finite and > 0, got {value!r}")
     return value
 

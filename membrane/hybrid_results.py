@@ -140,7 +140,7 @@ class HybridBranch:
         mf = membrane.material.material_function
         chi = membrane.single_active_chi
         phi_s = np.sqrt(np.maximum((np.asarray(mf(stretch)) / 2 - chi) / stretch**3, 0.0))
-        single_fold = _single_active_fold(membrane, stretch, phi_s)
+        single_fold = _single_active_fold(membrane)
         return cls(
             stretch=stretch, phi=np.array([p.phi for p in points]),
             voltage=np.array([p.voltage for p in points]),
@@ -175,26 +175,21 @@ class HybridBranch:
         return hybrid_profile_plot(profiles, ax=ax)
 
 
-def _single_active_fold(membrane: Any, stretch: np.ndarray, phi: np.ndarray) -> HybridPoint | None:
-    """Snap-through of the constant-force model: maximum of phi(lam), refined by brentq."""
-    from scipy.optimize import brentq
+def _single_active_fold(membrane: Any) -> HybridPoint | None:
+    """Snap-through of the constant-force model with the same pre-stretch (:func:`folds`)."""
+    from .actuator import CircularMembrane
+    from .equilibria import folds
 
-    mat, chi = membrane.material, membrane.single_active_chi
-
-    def dphi2(x: float) -> float:  # d/dlam [(u'/2 - chi)/lam^3]
-        return float(mat.material_stiffness(x)) / 2 / x**3 - 3 * (
-            float(mat.material_function(x)) / 2 - chi) / x**4
-
-    lam = np.linspace(membrane.prestretch * 1.0001, 0.98 * min(mat.max_stretch, 50.0), 400)
-    d = np.array([dphi2(x) for x in lam])
-    sign = np.flatnonzero((d[:-1] > 0) & (d[1:] <= 0))
-    if sign.size == 0:
+    chi = membrane.single_active_chi
+    single = CircularMembrane(membrane.material, chi=chi)
+    through = [f for f in folds(single)
+               if f.kind == "snap-through" and f.stretch > membrane.prestretch]
+    if not through:
         return None
-    x = brentq(dphi2, lam[sign[0]], lam[sign[0] + 1], xtol=1e-12)
-    p = math.sqrt((float(mat.material_function(x)) / 2 - chi) / x**3)
-    return HybridPoint(stretch=x, phi=p, voltage=p * membrane.voltage_scale, stable=False,
-                       taut=True, interface_radial_stretch=math.nan, ring_radial_stretch=math.nan,
-                       interface_force=chi * membrane.force_scale)
+    f = through[0]
+    return HybridPoint(stretch=f.stretch, phi=f.phi, voltage=f.phi * membrane.voltage_scale,
+                       stable=False, taut=True, interface_radial_stretch=math.nan,
+                       ring_radial_stretch=math.nan, interface_force=chi * membrane.force_scale)
 
 
 def hybrid_plot(branch: HybridBranch, ax: Any = None) -> Any:
@@ -221,11 +216,10 @@ def hybrid_plot(branch: HybridBranch, ax: Any = None) -> Any:
     >>> ax.get_xlabel()
     'active stretch $\\\\lambda$ (-)'
     """
-    import matplotlib.pyplot as plt
+    from .plotting import _axes
 
     instance("hybrid_plot", "branch", branch, HybridBranch, "a membrane.HybridBranch")
-    if ax is None:
-        _, ax = plt.subplots()
+    ax = _axes(ax)
     kv = branch.voltage / 1e3
     for mask, style, label in ((branch.valid, "-", "hybrid, stable"),
                                (~branch.stable & branch.taut, "--", "hybrid, unstable"),
@@ -273,14 +267,13 @@ def hybrid_profile_plot(profiles: list[HybridProfile], ax: Any = None) -> Any:
     >>> ax.get_xlabel()
     'undeformed radius R (mm)'
     """
-    import matplotlib.pyplot as plt
+    from .plotting import _axes
 
     if not (isinstance(profiles, (list, tuple)) and profiles
             and all(isinstance(p, HybridProfile) for p in profiles)):
         raise TypeError(f"hybrid_profile_plot: profiles must be a non-empty list of "
                         f"membrane.HybridProfile, got {profiles!r}")
-    if ax is None:
-        _, ax = plt.subplots()
+    ax = _axes(ax)
     for i, p in enumerate(profiles):
         c = f"C{i % 10}"
         mm = p.radius * 1e3

@@ -340,6 +340,12 @@ class Material(abc.ABC):
         res = [np.asarray(o, dtype=float).reshape(shape) for o in out]
         return [r if r.shape else float(r) for r in res]
 
+    def _equibiaxial(self, lam: Any, index: int) -> Any:
+        """Output ``index`` (0: u, 1: du/dlam, 2: d2u/dlam2) at checked equibiaxial stretches."""
+        a = _as_array(lam, "lam")
+        self.check_stretch(a)
+        return self._eval("equibiaxial", a)[index]
+
     def strain_energy(self, lam: Any) -> Any:
         """Equibiaxial energy ``u(lam) = energy(lam, lam)`` (over mu); vectorised.
 
@@ -349,9 +355,7 @@ class Material(abc.ABC):
         >>> float(m.NeoHookean().strain_energy(1.0))
         0.0
         """
-        a = _as_array(lam, "lam")
-        self.check_stretch(a)
-        return self._eval("equibiaxial", a)[0]
+        return self._equibiaxial(lam, 0)
 
     def material_function(self, lam: Any) -> Any:
         """Equibiaxial material function ``du/dlam`` of Eq. 5.8, by AD; vectorised.
@@ -367,9 +371,7 @@ class Material(abc.ABC):
         >>> round(float(m.NeoHookean().material_function(2.0)), 6)  # 2 (2 - 2^-5)
         3.9375
         """
-        a = _as_array(lam, "lam")
-        self.check_stretch(a)
-        return self._eval("equibiaxial", a)[1]
+        return self._equibiaxial(lam, 1)
 
     def material_stiffness(self, lam: Any) -> Any:
         """Derivative ``d2u/dlam2`` of the material function, by AD (12 at lam = 1 if consistent).
@@ -380,9 +382,7 @@ class Material(abc.ABC):
         >>> float(m.NeoHookean().material_stiffness(1.0))
         12.0
         """
-        a = _as_array(lam, "lam")
-        self.check_stretch(a)
-        return self._eval("equibiaxial", a)[2]
+        return self._equibiaxial(lam, 2)
 
     def stresses(self, lam1: Any, lam2: Any) -> tuple[Any, Any]:
         """Nominal (first Piola) in-plane stresses ``(dW/dlam1, dW/dlam2)/mu``, by AD.

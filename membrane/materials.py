@@ -19,12 +19,12 @@ The series models (``Yeoh``, ``Ogden``, ``LopezPamies``, ``ArrudaBoyce``) live i
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 from typing import Any
 
 import casadi as ca
 
+from ._checks import real
 from .hyperelastic import Material, invariants
 from .series import ArrudaBoyce, LopezPamies, Ogden, Yeoh
 
@@ -41,15 +41,6 @@ __all__ = [
     "Yeoh",
     "invariants",
 ]
-
-
-def _check_real(owner: str, name: str, value: Any, positive: bool = False) -> None:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise TypeError(f"{owner}: {name} must be a real number, got {value!r}")
-    if not math.isfinite(value):
-        raise ValueError(f"{owner}: {name} must be finite, got {value!r}")
-    if positive and value <= 0:
-        raise ValueError(f"{owner}: {name} must be positive (> 0), got {value!r}")
 
 
 class _Simple(Material):
@@ -70,7 +61,8 @@ class _Simple(Material):
     def _validate(self) -> None:
         for f in dataclasses.fields(self):
             if f.name != "strict":
-                _check_real(type(self).__name__, f.name, getattr(self, f.name))
+                object.__setattr__(self, f.name,
+                                   real(type(self).__name__, f.name, getattr(self, f.name)))
 
 
 @dataclass(frozen=True)
@@ -162,7 +154,7 @@ class Gent(_Simple):
     Jm: float = 138.8
 
     def _validate(self) -> None:
-        _check_real("Gent", "Jm", self.Jm, positive=True)
+        object.__setattr__(self, "Jm", real("Gent", "Jm", self.Jm, positive=True))
 
     def energy(self, lam1: Any, lam2: Any) -> Any:
         i1, _ = invariants(lam1, lam2)
@@ -198,9 +190,9 @@ class GentGent(_Simple):
     Jm: float = 138.8
 
     def _validate(self) -> None:
-        _check_real("GentGent", "xi1", self.xi1)
-        _check_real("GentGent", "xi2", self.xi2)
-        _check_real("GentGent", "Jm", self.Jm, positive=True)
+        for name in ("xi1", "xi2", "Jm"):
+            object.__setattr__(self, name, real("GentGent", name, getattr(self, name),
+                                                positive=name == "Jm"))
 
     def energy(self, lam1: Any, lam2: Any) -> Any:
         i1, i2 = invariants(lam1, lam2)

@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from ._checks import real
 from .hyperelastic import Material, invariants
 
 __all__ = ["ArrudaBoyce", "LopezPamies", "Ogden", "Yeoh"]
@@ -118,8 +119,65 @@ class Yeoh(Material):
         return {"xi": _indexed(values, "xi")}
 
 
+class _PowerSeries(Material):
+    """Shared machinery of the N-term models with coefficient/exponent pairs (mu_i, alpha_i).
+
+    Subclasses are frozen dataclasses with fields ``mu`` and ``alpha`` and define
+    :meth:`energy`, :meth:`consistency` and :meth:`_template` (the neo-Hookean
+    default of ``n`` terms).
+    """
+
+    mu: tuple[float, ...]
+    alpha: tuple[float, ...]
+
+    @staticmethod
+    def _template(n: int) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        raise NotImplementedError
+
+    def __init__(self, mu: Sequence[float] | None = None, alpha: Sequence[float] | None = None,
+                 *, n_terms: int | None = None, strict: bool = True) -> None:
+        owner = type(self).__name__
+        n = _n_terms(owner, n_terms, 3)
+        if mu is None and alpha is None:
+            mu_v, al_v = self._template(n)
+        elif mu is None or alpha is None:
+            raise ValueError(f"{owner}: give both mu and alpha, or neither (template)")
+        else:
+            mu_v = _coefficients(owner, "mu", mu)
+            al_v = _coefficients(owner, "alpha", alpha)
+        _match(owner, "mu", mu_v, n_terms)
+        if len(al_v) != len(mu_v):
+            raise ValueError(f"{owner}: len(mu)={len(mu_v)} must equal len(alpha)={len(al_v)}")
+        if any(a == 0 for a in al_v):
+            raise ValueError(f"{owner}: every exponent alpha_i must be non-zero, got {al_v}")
+        object.__setattr__(self, "mu", mu_v)
+        object.__setattr__(self, "alpha", al_v)
+        object.__setattr__(self, "strict", bool(strict))
+        self.__post_init__()
+
+    @property
+    def n_terms(self) -> int:
+        """Number of terms."""
+        return len(self.mu)
+
+    def _rescaled(self, factor: float) -> Material:
+        return type(self)(tuple(m / factor for m in self.mu), self.alpha)
+
+    @property
+    def parameters(self) -> dict[str, float]:
+        out: dict[str, float] = {}
+        for i, (m, a) in enumerate(zip(self.mu, self.alpha, strict=True)):
+            out[f"mu{i + 1}"] = m
+            out[f"alpha{i + 1}"] = a
+        return out
+
+    @classmethod
+    def _fields(cls, values: dict[str, Any]) -> dict[str, Any]:
+        return {"mu": _indexed(values, "mu"), "alpha": _indexed(values, "alpha")}
+
+
 @dataclass(frozen=True, init=False)
-class Ogden(Material):
+class Ogden(_PowerSeries):
     """Ogden, Eq. 5.18: ``u/mu = sum_i (2 mu_i/alpha_i) (l1^a_i + l2^a_i + l3^a_i - 3)``.
 
     Coefficients ``mu_i`` are relative to mu, with ``sum_i mu_i alpha_i = 1``;
@@ -145,31 +203,9 @@ class Ogden(Material):
     mu: tuple[float, ...]
     alpha: tuple[float, ...]
 
-    def __init__(self, mu: Sequence[float] | None = None, alpha: Sequence[float] | None = None,
-                 *, n_terms: int | None = None, strict: bool = True) -> None:
-        n = _n_terms("Ogden", n_terms, 3)
-        if mu is None and alpha is None:
-            mu_v = (0.5,) + (0.0,) * (n - 1)
-            al_v = tuple(2.0 * (i + 1) for i in range(n))
-        elif mu is None or alpha is None:
-            raise ValueError("Ogden: give both mu and alpha, or neither (template)")
-        else:
-            mu_v = _coefficients("Ogden", "mu", mu)
-            al_v = _coefficients("Ogden", "alpha", alpha)
-        _match("Ogden", "mu", mu_v, n_terms)
-        if len(al_v) != len(mu_v):
-            raise ValueError(f"Ogden: len(mu)={len(mu_v)} must equal len(alpha)={len(al_v)}")
-        if any(a == 0 for a in al_v):
-            raise ValueError(f"Ogden: every exponent alpha_i must be non-zero, got {al_v}")
-        object.__setattr__(self, "mu", mu_v)
-        object.__setattr__(self, "alpha", al_v)
-        object.__setattr__(self, "strict", bool(strict))
-        self.__post_init__()
-
-    @property
-    def n_terms(self) -> int:
-        """Number of terms."""
-        return len(self.mu)
+    @staticmethod
+    def _template(n: int) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        return (0.5,) + (0.0,) * (n - 1), tuple(2.0 * (i + 1) for i in range(n))
 
     def energy(self, lam1: Any, lam2: Any) -> Any:
         lam3 = 1 / (lam1 * lam2)
@@ -182,24 +218,9 @@ class Ogden(Material):
         return ("sum mu_i alpha_i = 1", sum(m * a for m, a in zip(self.mu, self.alpha,
                                                                    strict=True)), 1.0)
 
-    def _rescaled(self, factor: float) -> Material:
-        return Ogden(tuple(m / factor for m in self.mu), self.alpha)
-
-    @property
-    def parameters(self) -> dict[str, float]:
-        out: dict[str, float] = {}
-        for i, (m, a) in enumerate(zip(self.mu, self.alpha, strict=True)):
-            out[f"mu{i + 1}"] = m
-            out[f"alpha{i + 1}"] = a
-        return out
-
-    @classmethod
-    def _fields(cls, values: dict[str, Any]) -> dict[str, Any]:
-        return {"mu": _indexed(values, "mu"), "alpha": _indexed(values, "alpha")}
-
 
 @dataclass(frozen=True, init=False)
-class LopezPamies(Material):
+class LopezPamies(_PowerSeries):
     """Lopez-Pamies, Eq. 5.24: ``u/mu = sum_i 3^(1-a_i)/(2 a_i) mu_i (I1^a_i - 3^a_i)``.
 
     Coefficients ``mu_i`` relative to mu with ``sum_i mu_i = 1``.
@@ -224,33 +245,9 @@ class LopezPamies(Material):
     mu: tuple[float, ...]
     alpha: tuple[float, ...]
 
-    def __init__(self, mu: Sequence[float] | None = None, alpha: Sequence[float] | None = None,
-                 *, n_terms: int | None = None, strict: bool = True) -> None:
-        n = _n_terms("LopezPamies", n_terms, 3)
-        if mu is None and alpha is None:
-            mu_v = (1.0,) + (0.0,) * (n - 1)
-            al_v = tuple(float(i + 1) for i in range(n))
-        elif mu is None or alpha is None:
-            raise ValueError("LopezPamies: give both mu and alpha, or neither (template)")
-        else:
-            mu_v = _coefficients("LopezPamies", "mu", mu)
-            al_v = _coefficients("LopezPamies", "alpha", alpha)
-        _match("LopezPamies", "mu", mu_v, n_terms)
-        if len(al_v) != len(mu_v):
-            raise ValueError(
-                f"LopezPamies: len(mu)={len(mu_v)} must equal len(alpha)={len(al_v)}"
-            )
-        if any(a == 0 for a in al_v):
-            raise ValueError(f"LopezPamies: every exponent alpha_i must be non-zero, got {al_v}")
-        object.__setattr__(self, "mu", mu_v)
-        object.__setattr__(self, "alpha", al_v)
-        object.__setattr__(self, "strict", bool(strict))
-        self.__post_init__()
-
-    @property
-    def n_terms(self) -> int:
-        """Number of terms."""
-        return len(self.mu)
+    @staticmethod
+    def _template(n: int) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        return (1.0,) + (0.0,) * (n - 1), tuple(float(i + 1) for i in range(n))
 
     def energy(self, lam1: Any, lam2: Any) -> Any:
         i1, _ = invariants(lam1, lam2)
@@ -261,21 +258,6 @@ class LopezPamies(Material):
 
     def consistency(self) -> tuple[str, float, float]:
         return ("sum mu_i = 1", sum(self.mu), 1.0)
-
-    def _rescaled(self, factor: float) -> Material:
-        return LopezPamies(tuple(m / factor for m in self.mu), self.alpha)
-
-    @property
-    def parameters(self) -> dict[str, float]:
-        out: dict[str, float] = {}
-        for i, (m, a) in enumerate(zip(self.mu, self.alpha, strict=True)):
-            out[f"mu{i + 1}"] = m
-            out[f"alpha{i + 1}"] = a
-        return out
-
-    @classmethod
-    def _fields(cls, values: dict[str, Any]) -> dict[str, Any]:
-        return {"mu": _indexed(values, "mu"), "alpha": _indexed(values, "alpha")}
 
 
 #: Coefficients of the five-term series of the inverse Langevin function (Arruda-Boyce 1993).
@@ -303,10 +285,10 @@ class ArrudaBoyce(Material):
     N: float = 8.0
 
     def _validate(self) -> None:
-        if isinstance(self.N, bool) or not isinstance(self.N, (int, float)):
-            raise TypeError(f"ArrudaBoyce: N must be a real number, got {self.N!r}")
-        if not (math.isfinite(self.N) and self.N > 0):
+        n = real("ArrudaBoyce", "N", self.N)
+        if not n > 0:
             raise ValueError(f"ArrudaBoyce: N must be finite and positive, got {self.N!r}")
+        object.__setattr__(self, "N", n)
 
     @property
     def _scale(self) -> float:

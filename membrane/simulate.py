@@ -22,7 +22,7 @@ import casadi as ca
 import numpy as np
 from scipy.optimize import brentq
 
-from ._checks import integer, is_real
+from ._checks import integer, is_real, real
 from .actuator import CircularMembrane
 from .equilibria import _check_membrane, folds, stretch_range
 
@@ -73,10 +73,8 @@ class SimulationResult:
 
 
 def _positive(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise TypeError(f"{name} must be a real number, got {value!r}")
-    value = float(value)
-    if not (math.isfinite(value) and value > 0):
+    value = real("simulate", name, value)
+    if not value > 0:
         raise ValueError(f"{name} must be finite and positive, got {value!r}")
     return value
 

@@ -200,7 +200,7 @@ CASES = {
     "simulate-n-points-float": (lambda: m.simulate(MEM, 0.1, 1.0, n_points=10.0), TypeError,
                                 "n_points must be an int"),
     "simulate-t-final-inf": (lambda: m.simulate(MEM, 0.1, math.inf), ValueError,
-                             "t_final must be finite and positive"),
+                             "t_final must be finite, got inf"),
     "simulate-rtol": (lambda: m.simulate(MEM, 0.1, 1.0, rtol=0.0), ValueError,
                       "rtol must be finite and positive"),
     "dynamic-snap-through-stretch-max": (
@@ -317,3 +317,15 @@ def test_bad_input_raises_clear_error(name):
             call()
     finally:
         plt.close("all")
+
+
+@pytest.mark.parametrize("make", [lambda: m.Gent(Jm=np.int64(100)),
+                                  lambda: m.GentGent(Jm=np.float32(100.0)),
+                                  lambda: m.MooneyRivlin(xi1=np.float64(0.5), xi2=np.int8(0)),
+                                  lambda: m.ArrudaBoyce(N=np.int64(8))],
+                         ids=["gent-int64", "gentgent-float32", "mooney-numpy", "arruda-int64"])
+def test_numpy_scalars_accepted_as_floats(make):
+    mat = make()
+    assert all(type(v) is float for v in mat.parameters.values())
+    assert all(type(getattr(mat, k)) is float for k in mat.parameters)
+    assert float(mat.material_stiffness(1.0)) == pytest.approx(12.0, rel=1e-12)
