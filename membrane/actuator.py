@@ -98,34 +98,119 @@ class MembraneScales:
         return self.thickness / self.radius
 
     def phi(self, volts: Any) -> Any:
-        """Nondimensional voltage phi from volts."""
+        """Nondimensional voltage phi from volts.
+
+        Parameters
+        ----------
+        volts : float or array_like
+            Voltage (V), finite.
+
+        Examples
+        --------
+        >>> s = MembraneScales(16.92e3, 4.14 * EPSILON_0, 590.0, 1e-3, 6.35e-3)
+        >>> round(float(s.phi(s.voltage)), 12)
+        1.0
+        """
         return finite_array("MembraneScales.phi", "volts", volts) / self.voltage
 
     def volts(self, phi: Any) -> Any:
-        """Volts from the nondimensional voltage phi."""
+        """Volts from the nondimensional voltage phi.
+
+        Parameters
+        ----------
+        phi : float or array_like
+            Nondimensional voltage, finite.
+
+        Examples
+        --------
+        >>> s = MembraneScales(16.92e3, 4.14 * EPSILON_0, 590.0, 1e-3, 6.35e-3)
+        >>> bool(s.volts(1.0) == s.voltage)
+        True
+        """
         return finite_array("MembraneScales.volts", "phi", phi) * self.voltage
 
     def chi(self, load: Any) -> Any:
-        """Nondimensional load chi from the radial load P (N)."""
+        """Nondimensional load chi from the radial load P (N).
+
+        Parameters
+        ----------
+        load : float or array_like
+            Radial load P (N), finite.
+
+        Examples
+        --------
+        >>> s = MembraneScales(16.92e3, 4.14 * EPSILON_0, 590.0, 1e-3, 6.35e-3)
+        >>> round(float(s.chi(1.379)), 3)
+        2.043
+        """
         return finite_array("MembraneScales.chi", "load", load) / self.force
 
     def load(self, chi: Any) -> Any:
-        """Radial load P (N) from chi."""
+        """Radial load P (N) from chi.
+
+        Parameters
+        ----------
+        chi : float or array_like
+            Nondimensional load, finite.
+
+        Examples
+        --------
+        >>> s = MembraneScales(16.92e3, 4.14 * EPSILON_0, 590.0, 1e-3, 6.35e-3)
+        >>> round(s.load(2.043), 3)
+        1.379
+        """
         arr = finite_array("MembraneScales.load", "chi", chi)
         return float(arr) * self.force if arr.ndim == 0 else arr * self.force
 
     def tau(self, seconds: Any) -> Any:
-        """Nondimensional time tau from seconds."""
+        """Nondimensional time tau from seconds.
+
+        Parameters
+        ----------
+        seconds : float or array_like
+            Time (s), finite.
+
+        Examples
+        --------
+        >>> s = MembraneScales(16.92e3, 4.14 * EPSILON_0, 590.0, 1e-3, 6.35e-3)
+        >>> round(float(s.tau(s.time)), 12)
+        1.0
+        """
         return finite_array("MembraneScales.tau", "seconds", seconds) / self.time
 
     def seconds(self, tau: Any) -> Any:
-        """Seconds from nondimensional time tau."""
+        """Seconds from nondimensional time tau.
+
+        Parameters
+        ----------
+        tau : float or array_like
+            Nondimensional time, finite.
+
+        Examples
+        --------
+        >>> s = MembraneScales(16.92e3, 4.14 * EPSILON_0, 590.0, 1e-3, 6.35e-3)
+        >>> bool(s.seconds(1.0) == s.time)
+        True
+        """
         return finite_array("MembraneScales.seconds", "tau", tau) * self.time
 
 
 @dataclass(frozen=True)
 class Elastomer:
     """A dielectric elastomer: shear modulus, Gent limit, relative permittivity and density.
+
+    Parameters
+    ----------
+    name : str
+        Trade name.
+    shear_modulus : float
+        Small-strain shear modulus mu (Pa).
+    Jm : float
+        Gent limiting invariant ``I1 - 3`` (-).
+    relative_permittivity : float
+        Dielectric constant eps_r (-).
+    density : float
+        Mass density rho (kg/m^3).
 
     Examples
     --------
@@ -293,19 +378,83 @@ class CircularMembrane:
         return float(self._need_scales().load(self.chi))
 
     def phi_from_volts(self, volts: Any) -> Any:
-        """Nondimensional voltage from volts (needs scales)."""
+        """Nondimensional voltage from volts (needs scales).
+
+        Parameters
+        ----------
+        volts : float or array_like
+            Voltage (V).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> v = m.VHB4910
+        >>> mem = m.CircularMembrane.from_physical(
+        ...     v.material, v.shear_modulus, v.permittivity, v.density, thickness=1e-3,
+        ...     radius=6.35e-3, prestretch=2.0)
+        >>> round(float(mem.phi_from_volts(4600.0)), 4)  # three equilibria (Sec. 5.7.1)
+        0.2141
+        """
         return self._need_scales().phi(volts)
 
     def volts_from_phi(self, phi: Any) -> Any:
-        """Volts from the nondimensional voltage (needs scales)."""
+        """Volts from the nondimensional voltage (needs scales).
+
+        Parameters
+        ----------
+        phi : float or array_like
+            Nondimensional voltage.
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> v = m.VHB4910
+        >>> mem = m.CircularMembrane.from_physical(
+        ...     v.material, v.shear_modulus, v.permittivity, v.density, thickness=1e-3,
+        ...     radius=6.35e-3, prestretch=2.0)
+        >>> round(float(mem.volts_from_phi(mem.phi_from_volts(4600.0))), 6)
+        4600.0
+        """
         return self._need_scales().volts(phi)
 
     def tau_from_seconds(self, seconds: Any) -> Any:
-        """Nondimensional time from seconds (needs scales)."""
+        """Nondimensional time from seconds (needs scales).
+
+        Parameters
+        ----------
+        seconds : float or array_like
+            Time (s).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> v = m.VHB4910
+        >>> mem = m.CircularMembrane.from_physical(
+        ...     v.material, v.shear_modulus, v.permittivity, v.density, thickness=1e-3,
+        ...     radius=6.35e-3, prestretch=2.0)
+        >>> round(float(mem.tau_from_seconds(1e-3)), 4)
+        0.8433
+        """
         return self._need_scales().tau(seconds)
 
     def seconds_from_tau(self, tau: Any) -> Any:
-        """Seconds from nondimensional time (needs scales)."""
+        """Seconds from nondimensional time (needs scales).
+
+        Parameters
+        ----------
+        tau : float or array_like
+            Nondimensional time.
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> v = m.VHB4910
+        >>> mem = m.CircularMembrane.from_physical(
+        ...     v.material, v.shear_modulus, v.permittivity, v.density, thickness=1e-3,
+        ...     radius=6.35e-3, prestretch=2.0)
+        >>> round(float(mem.seconds_from_tau(mem.tau_from_seconds(1e-3))), 12)
+        0.001
+        """
         return self._need_scales().seconds(tau)
 
     # ------------------------------------------------------------------- model
@@ -360,7 +509,22 @@ class CircularMembrane:
         return self._casadi["residual"]
 
     def equilibrium_residual(self, stretch: Any, phi: Any) -> Any:
-        """Residual ``du/dlam - 2 phi^2 lam^3 - 2 chi`` of Eq. 5.8 (vectorised)."""
+        """Residual ``du/dlam - 2 phi^2 lam^3 - 2 chi`` of Eq. 5.8 (vectorised).
+
+        Parameters
+        ----------
+        stretch : float or array_like
+            Radial stretch (positive, before lock-up).
+        phi : float or array_like
+            Nondimensional voltage (finite; broadcast against ``stretch``).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+        >>> abs(mem.equilibrium_residual(mem.prestretch, 0.0)) < 1e-12
+        True
+        """
         self.material.check_stretch(stretch)
         lam = np.asarray(stretch, dtype=float)
         ph = np.broadcast_to(finite_array("equilibrium_residual", "phi", phi), lam.shape)
@@ -369,19 +533,62 @@ class CircularMembrane:
         return float(res) if res.ndim == 0 else res
 
     def stiffness(self, stretch: Any, phi: Any) -> Any:
-        """Linearised stiffness ``2 dr/dlam = 2 d2u/dlam2 - 12 phi^2 lam^2`` (> 0: stable)."""
+        """Linearised stiffness ``2 dr/dlam = 2 d2u/dlam2 - 12 phi^2 lam^2`` (> 0: stable).
+
+        Parameters
+        ----------
+        stretch : float or array_like
+            Radial stretch (positive, before lock-up).
+        phi : float or array_like
+            Nondimensional voltage (finite).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+        >>> [bool(mem.stiffness(e.stretch, 0.3) > 0) for e in m.equilibria(mem, 0.3)]
+        [True, False, True]
+        """
         self.material.check_stretch(stretch)
         lam = np.asarray(stretch, dtype=float)
         phi = finite_array("stiffness", "phi", phi)
         return 2 * self.material.material_stiffness(lam) - 12 * phi**2 * lam**2
 
     def phi_squared(self, stretch: Any) -> Any:
-        """Explicit equilibrium branch ``phi^2 = (du/dlam - 2 chi)/(2 lam^3)`` (Eq. 5.8)."""
+        """Explicit equilibrium branch ``phi^2 = (du/dlam - 2 chi)/(2 lam^3)`` (Eq. 5.8).
+
+        Parameters
+        ----------
+        stretch : float or array_like
+            Radial stretch (positive, before lock-up).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+        >>> round(float(mem.phi_squared(1.77) ** 0.5), 3)  # the snap-through, Sec. 5.6.1
+        0.369
+        """
         lam = np.asarray(stretch, dtype=float)
         return (self.material.material_function(lam) - 2 * self.chi) / (2 * lam**3)
 
     def energy(self, state: Any, phi: float) -> Any:
-        """Total energy ``(1/2) m lam'^2 + V`` at states of shape (2,) or (2, n)."""
+        """Total energy ``(1/2) m lam'^2 + V`` at states of shape (2,) or (2, n).
+
+        Parameters
+        ----------
+        state : array_like
+            ``[stretch, rate]``, shape (2,) or (2, n) (finite, stretch before lock-up).
+        phi : float
+            Nondimensional voltage (finite).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+        >>> bool(mem.energy([1.5, 0.0], 0.2) == mem.potential(1.5, 0.2))  # at rest: E = V
+        True
+        """
         x = finite_array("CircularMembrane.energy", "state", state)
         if x.ndim not in (1, 2) or x.shape[0] != 2:
             raise ValueError(
@@ -395,7 +602,22 @@ class CircularMembrane:
         return float(e[0]) if np.ndim(state) == 1 else e
 
     def potential(self, stretch: Any, phi: float) -> Any:
-        """Potential ``V = 2u - phi^2 lam^4 - 4 chi lam`` (vectorised)."""
+        """Potential ``V = 2u - phi^2 lam^4 - 4 chi lam`` (vectorised).
+
+        Parameters
+        ----------
+        stretch : float or array_like
+            Radial stretch (positive, before lock-up).
+        phi : float or array_like
+            Nondimensional voltage (finite).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+        >>> round(float(mem.potential(1.0, 0.0)), 12)  # u(1) = 0, so V = -4 chi
+        -4.0
+        """
         self.material.check_stretch(stretch)
         lam = np.asarray(stretch, dtype=float)
         phi = finite_array("CircularMembrane.potential", "phi", phi)

@@ -64,6 +64,17 @@ class ContinuationFold:
     converged : bool
         Whether the Moore-Spence Newton iteration met the tolerance (if not,
         ``x, p`` are the secant estimate).
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import membrane as m
+    >>> x, p = ca.SX.sym("x"), ca.SX.sym("p")
+    >>> res = m.continuation(ca.Function("F", [x, p], [x**3 - x - p]), [-2.0], -6.0,
+    ...                      p_bounds=(-6, 6))
+    >>> f = res.folds[0]
+    >>> round(f.p, 10), f.converged, round(abs(float(f.null_vector[0])), 12)
+    (0.3849001795, True, 1.0)
     """
 
     x: np.ndarray
@@ -91,6 +102,16 @@ class ContinuationResult:
         Folds located on the path, in path order.
     reason : str
         Why the run stopped (a :data:`StopReason`).
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> import membrane as m
+    >>> x, p = ca.SX.sym("x"), ca.SX.sym("p")
+    >>> res = m.continuation(ca.Function("F", [x, p], [x**3 - x - p]), [-2.0], -6.0,
+    ...                      p_bounds=(-6, 6))
+    >>> res.reason, len(res.folds), res.x.shape[1], res.tangent.shape[1]
+    ('p_bounds', 2, 1, 2)
     """
 
     x: np.ndarray

@@ -49,7 +49,21 @@ class _AxialStretch:
 class Equilibrium(_AxialStretch):
     """One equilibrium: nondimensional voltage, radial stretch and stability.
 
-    ``stable`` is the sign of the linearised stiffness ``2 dr/dlam`` (positive: stable).
+    Parameters
+    ----------
+    phi : float
+        Nondimensional voltage.
+    stretch : float
+        Radial (equibiaxial) stretch.
+    stable : bool
+        Sign of the linearised stiffness ``2 dr/dlam`` (positive: stable).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> eq = m.equilibria(m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0), 0.0)[0]
+    >>> round(eq.stretch, 3), eq.stable, round(eq.axial_stretch, 3)
+    (1.283, True, 0.608)
     """
 
     phi: float
@@ -59,7 +73,24 @@ class Equilibrium(_AxialStretch):
 
 @dataclass(frozen=True)
 class Fold(_AxialStretch):
-    """A fold (turning point) of the equilibrium curve: ``r = 0`` and ``dr/dlam = 0``."""
+    """A fold (turning point) of the equilibrium curve: ``r = 0`` and ``dr/dlam = 0``.
+
+    Parameters
+    ----------
+    phi : float
+        Nondimensional voltage at the fold (> 0).
+    stretch : float
+        Radial stretch at the fold.
+    kind : {"snap-through", "snap-back"}
+        Local maximum (snap-through) or minimum (snap-back) of ``phi`` along the curve.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> f = m.folds(m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0))[0]
+    >>> f.kind, round(f.phi, 3)
+    ('snap-through', 0.369)
+    """
 
     phi: float
     stretch: float

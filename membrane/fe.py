@@ -113,7 +113,9 @@ class FEResult:
     Attributes
     ----------
     model : {"hybrid", "single"}
+        The modelled actuator.
     prestretch : float
+        Pre-stretch (ring stretch, or the single-active dead load's equilibrium).
     bulk : float
         Bulk modulus over mu.
     voltage : ndarray
@@ -125,6 +127,14 @@ class FEResult:
     failed_voltage : float or None
         First requested voltage that could not be reached (Newton failed after
         all step cuts): the FE's view of the snap-through, as in Sec. 5.7.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> r = fe_voltage_sweep(m.Gent(Jm=138.8), [0.0, 2e3], prestretch=2.0, model="single",
+    ...                      elements=(4, 0, 1))
+    >>> round(float(r.active_stretch[0]), 3), r.failed_voltage  # the pre-stretch at 0 V
+    (2.0, None)
     """
 
     model: str
@@ -136,7 +146,25 @@ class FEResult:
     failed_voltage: float | None
 
     def plot(self, ax: Any = None) -> Any:
-        """Voltage-stretch markers; returns the Axes."""
+        """Voltage-stretch markers (:func:`fe_plot`); returns the Axes.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw into (a new figure if None).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> r = fe_voltage_sweep(m.Gent(Jm=138.8), [0.0, 2e3], prestretch=2.0, model="single",
+        ...                      elements=(4, 0, 1))
+        >>> r.plot().get_xlabel()
+        'active stretch $\\\\lambda$ (-)'
+        """
         return fe_plot(self, ax=ax)
 
 
@@ -146,6 +174,7 @@ def fe_plot(result: FEResult, ax: Any = None) -> Any:
     Parameters
     ----------
     result : FEResult
+        Result of :func:`fe_voltage_sweep`.
     ax : matplotlib Axes, optional
         Axes to draw into (a new figure if None).
 

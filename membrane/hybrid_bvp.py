@@ -41,7 +41,18 @@ ODE_TOL = 1e-12
 
 
 class AnnulusFailure(ValueError):
-    """The annulus problem has no admissible solution (lock-up, ``lam_r <= 0``, no convergence)."""
+    """The annulus problem has no admissible solution (lock-up, ``lam_r <= 0``, no convergence).
+
+    A subclass of ``ValueError``: the message says at which active stretch and why.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> m.Annulus(m.Gent(Jm=138.8), 4.8).shoot(2.5, 2.0, -0.1)
+    Traceback (most recent call last):
+    ...
+    membrane.hybrid_bvp.AnnulusFailure: annulus: start q0=-0.1 is not admissible at lam_a=2.5
+    """
 
 
 class Annulus:
@@ -104,14 +115,46 @@ class Annulus:
         }
 
     def stress(self, lam_r: Any, lam_t: Any) -> tuple[np.ndarray, ...]:
-        """Nominal stresses and stiffnesses ``(s_r, s_t, W_rr, W_rt)`` over mu (vectorised)."""
+        """Nominal stresses and stiffnesses ``(s_r, s_t, W_rr, W_rt)`` over mu (vectorised).
+
+        Parameters
+        ----------
+        lam_r, lam_t : float or array_like
+            Radial and hoop stretches (positive, before lock-up; broadcast).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> a = m.Annulus(m.Gent(Jm=138.8), 4.8)
+        >>> s_r, s_t, w_rr, w_rt = a.stress(2.0, 2.0)
+        >>> bool(s_r == s_t)  # equibiaxial: equal stresses
+        True
+        """
         self.material.check_stretch(lam_r, lam_t)
         a, b = np.broadcast_arrays(np.asarray(lam_r, float), np.asarray(lam_t, float))
         out = self._fun["stress"](a.reshape(1, -1), b.reshape(1, -1))
         return tuple(np.asarray(o).reshape(a.shape) for o in out)
 
     def profile(self, lam_a: float, q: float, s: np.ndarray) -> np.ndarray:
-        """State ``(lam_t, lam_r)`` at the points ``s`` (ascending from 0), shape (2, len(s))."""
+        """State ``(lam_t, lam_r)`` at the points ``s`` (ascending from 0), shape (2, len(s)).
+
+        Parameters
+        ----------
+        lam_a : float
+            Active stretch, the hoop stretch ``lam_t`` at the interface ``s = 0``.
+        q : float
+            Radial stretch ``lam_r`` just outside the interface (from :meth:`shoot`).
+        s : array_like
+            Points ``s = ln(R/R1)``, strictly increasing from 0 (at least 2).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> a = m.Annulus(m.Gent(Jm=138.8), 4.8)
+        >>> a.profile(2.0, 2.0, [0.0, 0.5, a.length]).round(12)  # uniform at lam_a = prestretch
+        array([[2., 2., 2.],
+               [2., 2., 2.]])
+        """
         lam_a, q = self._start("Annulus.profile", lam_a, q)
         s = finite_array("Annulus.profile", "s", s, ndim=1)
         if s.size < 2 or s[0] != 0 or np.any(np.diff(s) <= 0):
@@ -158,6 +201,17 @@ class Annulus:
         sensitivity; a step that leaves the admissible set (``lam_r <= 0``,
         lock-up, integrator failure) is halved.
 
+        Parameters
+        ----------
+        lam_a : float
+            Active stretch (hoop stretch at the interface).
+        prestretch : float
+            Hoop stretch held by the ring.
+        q0 : float
+            Start of the Newton iteration (e.g. the previous branch point).
+        tol : float
+            Tolerance on ``lam_t(R2) - prestretch``, relative to ``max(1, prestretch)``.
+
         Returns
         -------
         q, dq_dlam : float
@@ -168,6 +222,14 @@ class Annulus:
         AnnulusFailure
             If no admissible solution is found from the start ``q0``, or the
             solution is at or past the lock-up at the interface or at the ring.
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> a = m.Annulus(m.Gent(Jm=138.8), 4.8)
+        >>> q, dq = a.shoot(2.5, 2.0, 2.0)
+        >>> bool(q < 2.0 and dq < 0)  # the annulus is pulled inwards: lam_r < lam_t
+        True
         """
         lam_a = real("Annulus.shoot", "lam_a", lam_a, positive=True)
         prestretch = real("Annulus.shoot", "prestretch", prestretch, positive=True)
@@ -215,8 +277,33 @@ class Annulus:
                           nodes: int = 41, tol: float = 1e-10) -> Any:
         """Solve the same BVP with ``scipy.integrate.solve_bvp``; returns its result object.
 
-        ``guess`` is the state ``(lam_t, lam_r)`` at ``nodes`` equally spaced points;
-        the default is the linear interpolation between the two boundary values.
+        Parameters
+        ----------
+        lam_a : float
+            Active stretch (``lam_t`` at the interface).
+        prestretch : float
+            Hoop stretch held by the ring.
+        guess : array_like, optional
+            State ``(lam_t, lam_r)`` at ``nodes`` equally spaced points, shape
+            ``(2, nodes)``; default the linear interpolation between the two
+            boundary values.
+        nodes : int
+            Initial mesh nodes (>= 2).
+        tol : float
+            Collocation tolerance of ``solve_bvp``.
+
+        Returns
+        -------
+        scipy.integrate._bvp.BVPResult
+            With ``sol.y[1, 0]`` the interface radial stretch.
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> a = m.Annulus(m.Gent(Jm=138.8), 4.8)
+        >>> sol = a.solve_collocation(2.5, 2.0)
+        >>> bool(abs(sol.y[1, 0] - a.shoot(2.5, 2.0, 2.0)[0]) < 1e-8)  # the two solvers agree
+        True
         """
         owner = "Annulus.solve_collocation"
         lam_a = real(owner, "lam_a", lam_a, positive=True)

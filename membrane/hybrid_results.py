@@ -31,6 +31,14 @@ class HybridPoint:
         ``lam_r`` just outside the interface and at the ring.
     interface_force : float
         Radial force the annulus exerts on the active disk (N).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0)
+    >>> f = h.fold()
+    >>> round(f.voltage / 1e3, 2), f.stable, f.taut
+    (6.54, False, True)
     """
 
     stretch: float
@@ -47,8 +55,32 @@ class HybridPoint:
 class HybridProfile:
     """Radial profiles at one equilibrium; ``radius`` is the undeformed R (m), 0 to R2.
 
-    ``s_r``, ``s_t`` are the nominal stresses over mu.  ``.plot(ax=None)`` draws
-    lam_r, lam_t (and lam_z) versus R (Fig. 5.14 style).
+    ``.plot(ax=None)`` draws lam_r, lam_t (and lam_z) versus R (Fig. 5.14 style).
+
+    Parameters
+    ----------
+    voltage, phi : float
+        SI (V) and nondimensional voltage.
+    stretch : float
+        Active stretch.
+    radius : ndarray
+        Undeformed radii R (m), 0 to R2.
+    lam_r, lam_t, lam_z : ndarray
+        Radial, hoop and axial stretch at ``radius``.
+    s_r, s_t : ndarray
+        Nominal radial and hoop stresses over mu.
+    active_radius : float
+        Undeformed electrode radius R1 (m).
+    taut, stable : bool
+        Both principal stresses tensile; stable under voltage control.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0)
+    >>> p = h.profile(voltage=4e3)
+    >>> round(p.stretch, 2), round(float(p.lam_t[-1]), 9)  # lam_t = prestretch at the ring
+    (2.14, 2.0)
     """
 
     voltage: float
@@ -65,7 +97,24 @@ class HybridProfile:
     stable: bool
 
     def plot(self, ax: Any = None) -> Any:
-        """Draw the profiles; returns the Axes."""
+        """Draw the profiles (:func:`hybrid_profile_plot`); returns the Axes.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw into (a new figure if None).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0)
+        >>> h.profile(voltage=4e3).plot().get_ylabel()
+        'stretch (-)'
+        """
         return hybrid_profile_plot([self], ax=ax)
 
 
@@ -95,6 +144,14 @@ class HybridBranch:
         Snap-through of the single-active model (only stretch/voltage/phi are meaningful).
     prestretch, active_radius : float
         Pre-stretch and undeformed active radius (m).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0)
+    >>> b = h.branch()
+    >>> bool(b.stable[0] and b.taut[0]), b.lam_r.shape[1] == b.radius.size
+    (True, True)
     """
 
     stretch: np.ndarray
@@ -128,7 +185,28 @@ class HybridBranch:
     @classmethod
     def from_points(cls, membrane: Any, points: list[HybridPoint], fold: HybridPoint | None,
                     wrinkling: HybridPoint | None) -> HybridBranch:
-        """Assemble a branch from its points (profiles recomputed on a common grid)."""
+        """Assemble a branch from its points (profiles recomputed on a common grid).
+
+        Parameters
+        ----------
+        membrane : HybridMembrane
+            The actuator the points belong to.
+        points : list of HybridPoint
+            Branch points, sorted by stretch.
+        fold, wrinkling : HybridPoint or None
+            The fold and the wrinkling onset (also among ``points``), if found.
+
+        Returns
+        -------
+        HybridBranch
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0)
+        >>> m.HybridBranch.from_points(h, [h.fold()], h.fold(), None).stretch.size
+        1
+        """
         stretch = np.array([p.stretch for p in points])
         r_act = np.linspace(0.0, membrane.undeformed_active_radius, 25)[:-1]
         lam_r, lam_t = [], []
@@ -154,11 +232,47 @@ class HybridBranch:
             active_radius=membrane.undeformed_active_radius)
 
     def plot(self, ax: Any = None) -> Any:
-        """Voltage-stretch curve against the single-active model (Fig. 5.16 style)."""
+        """Voltage-stretch curve against the single-active model (Fig. 5.16 style).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw into (a new figure if None).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0)
+        >>> h.branch().plot().get_ylabel()
+        'voltage $\\\\Phi$ (kV)'
+        """
         return hybrid_plot(self, ax=ax)
 
     def plot_profiles(self, ax: Any = None, count: int = 5) -> Any:
-        """Profiles lam_r, lam_t at ``count`` voltages of the stable taut branch (Fig. 5.14)."""
+        """Profiles lam_r, lam_t at ``count`` voltages of the stable taut branch (Fig. 5.14).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw into (a new figure if None).
+        count : int
+            Number of profiles (>= 1), evenly spread over the stable taut points.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0)
+        >>> h.branch().plot_profiles(count=3).get_xlabel()
+        'undeformed radius R (mm)'
+        """
         count = integer("HybridBranch.plot_profiles", "count", count, minimum=1)
         idx = np.flatnonzero(self.valid)
         if idx.size == 0:

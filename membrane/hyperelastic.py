@@ -97,6 +97,17 @@ class Material(abc.ABC):
     shear modulus implied by the coefficients, 1 when consistent) and
     :meth:`_rescaled`.  ``strict=False`` skips the consistency check (use it
     to build a raw fit, then call :meth:`normalized`).
+
+    Parameters
+    ----------
+    strict : bool
+        Keyword only: check the small-strain consistency condition (default True).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> isinstance(m.Gent(), m.Material), m.Gent().shear_ratio
+    (True, 1.0)
     """
 
     strict: bool = field(default=True, kw_only=True, repr=False, compare=False)
@@ -104,11 +115,35 @@ class Material(abc.ABC):
     # ----------------------------------------------------------------- contract
     @abc.abstractmethod
     def energy(self, lam1: Any, lam2: Any) -> Any:
-        """Strain energy density over mu as a casadi expression of the in-plane stretches."""
+        """Strain energy density over mu as a casadi expression of the in-plane stretches.
+
+        Parameters
+        ----------
+        lam1, lam2 : float or casadi SX/MX
+            In-plane principal stretches (``lam3 = 1/(lam1 lam2)``).
+
+        Returns
+        -------
+        float or casadi SX/MX
+            ``W(lam1, lam2)/mu``; no validation (see :meth:`check_stretch`).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> m.NeoHookean().energy(1.0, 1.0)
+        0.0
+        """
 
     @abc.abstractmethod
     def consistency(self) -> tuple[str, float, float]:
-        """Return ``(condition, value, target)`` of the small-strain consistency condition."""
+        """Return ``(condition, value, target)`` of the small-strain consistency condition.
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> m.MooneyRivlin(xi1=0.4, xi2=0.1).consistency()
+        ('xi1 + xi2 = 1/2', 0.5, 0.5)
+        """
 
     @abc.abstractmethod
     def _rescaled(self, factor: float) -> Material:
@@ -349,6 +384,11 @@ class Material(abc.ABC):
     def strain_energy(self, lam: Any) -> Any:
         """Equibiaxial energy ``u(lam) = energy(lam, lam)`` (over mu); vectorised.
 
+        Parameters
+        ----------
+        lam : float or array_like
+            Equibiaxial stretch (positive, before lock-up).
+
         Examples
         --------
         >>> import membrane as m
@@ -376,6 +416,11 @@ class Material(abc.ABC):
     def material_stiffness(self, lam: Any) -> Any:
         """Derivative ``d2u/dlam2`` of the material function, by AD (12 at lam = 1 if consistent).
 
+        Parameters
+        ----------
+        lam : float or array_like
+            Equibiaxial stretch (positive, before lock-up).
+
         Examples
         --------
         >>> import membrane as m
@@ -389,6 +434,11 @@ class Material(abc.ABC):
 
         The through-thickness stress is zero (the pressure is eliminated by
         ``lam3 = 1/(lam1 lam2)``).
+
+        Parameters
+        ----------
+        lam1, lam2 : float or array_like
+            In-plane principal stretches (positive, before lock-up; broadcast).
 
         Examples
         --------
@@ -405,6 +455,11 @@ class Material(abc.ABC):
     def stress_jacobian(self, lam1: Any, lam2: Any) -> np.ndarray:
         """Jacobian ``d(s1, s2)/d(lam1, lam2)`` of :meth:`stresses`, shape ``(..., 2, 2)``.
 
+        Parameters
+        ----------
+        lam1, lam2 : float or array_like
+            In-plane principal stretches (positive, before lock-up; broadcast).
+
         Examples
         --------
         >>> import membrane as m
@@ -419,7 +474,18 @@ class Material(abc.ABC):
         return np.stack([np.stack([j11, j12], -1), np.stack([j12, j22], -1)], -2)
 
     def plot(self, ax: Any = None, stretch: Any = None) -> Any:
-        """Material function versus stretch (Fig. 5.4b), by :func:`membrane.plotting.material_plot`
+        """Material function versus stretch (Fig. 5.4b), by :func:`membrane.plotting.material_plot`.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw in (a new figure if None).
+        stretch : array_like, optional
+            Stretches; default 1 to 99.5 % of the lock-up stretch (or 1 to 8).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
 
         Examples
         --------

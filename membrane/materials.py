@@ -69,6 +69,11 @@ class _Simple(Material):
 class NeoHookean(_Simple):
     """Neo-Hookean, Eq. 5.10: ``u/mu = (I1 - 3)/2``; ``du/dlam = 2 (lam - lam^-5)`` (Eq. 5.11).
 
+    Parameters
+    ----------
+    strict : bool
+        Keyword only: check the consistency condition (default True).
+
     Examples
     --------
     >>> import membrane as m
@@ -90,6 +95,13 @@ class NeoHookean(_Simple):
 @dataclass(frozen=True)
 class MooneyRivlin(_Simple):
     """Mooney-Rivlin, Eq. 5.12: ``u/mu = xi1 (I1 - 3) + xi2 (I2 - 3)`` with ``xi1 + xi2 = 1/2``.
+
+    Parameters
+    ----------
+    xi1, xi2 : float
+        ``C1/mu`` and ``C2/mu`` (default neo-Hookean, 1/2 and 0).
+    strict : bool
+        Keyword only: check the consistency condition (default True).
 
     Examples
     --------
@@ -115,6 +127,13 @@ class MooneyRivlin(_Simple):
 @dataclass(frozen=True)
 class GentThomas(_Simple):
     """Gent-Thomas, Eq. 5.14: ``u/mu = xi1 (I1 - 3) + xi2 ln(I2/3)`` with ``xi1 + xi2/3 = 1/2``.
+
+    Parameters
+    ----------
+    xi1, xi2 : float
+        Coefficients over mu (default neo-Hookean, 1/2 and 0).
+    strict : bool
+        Keyword only: check the consistency condition (default True).
 
     Examples
     --------
@@ -143,6 +162,13 @@ class Gent(_Simple):
 
     Lock-up at ``I1 - 3 = Jm``; :attr:`max_stretch` is the equibiaxial lock-up
     stretch.  VHB 4910: ``Jm = 138.8`` (Sec. 5.5.3).
+
+    Parameters
+    ----------
+    Jm : float
+        Limiting value of ``I1 - 3`` (> 0; default 138.8).
+    strict : bool
+        Keyword only: check the consistency condition (default True).
 
     Examples
     --------
@@ -177,6 +203,15 @@ class GentGent(_Simple):
 
     ``u/mu = -(xi1 Jm/2) ln(1 - (I1 - 3)/Jm) + xi2 ln(I2/3)`` with
     ``xi1 + 2 xi2/3 = 1``.  Lock-up at ``I1 - 3 = Jm``.
+
+    Parameters
+    ----------
+    xi1, xi2 : float
+        Coefficients over mu (default Gent, 1 and 0).
+    Jm : float
+        Limiting value of ``I1 - 3`` (> 0; default 138.8).
+    strict : bool
+        Keyword only: check the consistency condition (default True).
 
     Examples
     --------

@@ -46,6 +46,14 @@ class EquilibriumPath:
         Folds located on the path, in path order.
     chi : float
         Load of the membrane.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+    >>> path = m.trace(mem)
+    >>> [round(p, 3) for p in path.band], bool(path.stable[0])
+    ([0.224, 0.369], True)
     """
 
     phi: np.ndarray
@@ -64,7 +72,24 @@ class EquilibriumPath:
         return (min(sb), max(st))
 
     def plot(self, ax: Any = None) -> Any:
-        """Stable solid, unstable dashed, three-equilibria band shaded (Fig. 5.4a)."""
+        """Stable solid, unstable dashed, three-equilibria band shaded (Fig. 5.4a).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw in (a new figure if None).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> ax = m.trace(m.CircularMembrane(m.Gent(), chi=1.0)).plot()
+        >>> ax.get_xlabel()
+        'voltage $\\\\phi$ (-)'
+        """
         from .plotting import equilibrium_path_plot
 
         return equilibrium_path_plot(self, ax=ax)
@@ -72,7 +97,23 @@ class EquilibriumPath:
 
 @dataclass(frozen=True)
 class Cusp:
-    """Cusp of the fold curve: the load above which the membrane does not snap."""
+    """Cusp of the fold curve: the load above which the membrane does not snap.
+
+    Parameters
+    ----------
+    chi : float
+        Load at the cusp.
+    phi, stretch : float
+        Voltage and stretch where the snap-through and snap-back folds meet.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+    >>> cusp = m.fold_curve(mem, (0.5, 5.0)).cusp
+    >>> bool(cusp.chi > 0.5 and cusp.phi > 0)
+    True
+    """
 
     chi: float
     phi: float
@@ -91,6 +132,14 @@ class FoldCurve:
         ``"snap-through"`` or ``"snap-back"`` at each point.
     cusp : Cusp or None
         Where the two branches meet (None if not in ``chi_range``).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+    >>> curve = m.fold_curve(mem, (0.5, 5.0))
+    >>> sorted(str(k) for k in set(curve.kind))
+    ['snap-back', 'snap-through']
     """
 
     chi: np.ndarray
@@ -100,7 +149,24 @@ class FoldCurve:
     cusp: Cusp | None
 
     def plot(self, ax: Any = None) -> Any:
-        """Fold voltages versus load, with the cusp marked."""
+        """Fold voltages versus load, with the cusp marked.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw in (a new figure if None).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> ax = m.fold_curve(m.CircularMembrane(m.Gent(), chi=1.0), (0.5, 4.0)).plot()
+        >>> ax.get_xlabel()
+        'load $\\\\chi$ (-)'
+        """
         from .plotting import fold_curve_plot
 
         return fold_curve_plot(self, ax=ax)

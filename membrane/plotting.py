@@ -41,7 +41,7 @@ def material_plot(material: Any, ax: Any = None, stretch: Any = None) -> Any:
     ax : matplotlib.axes.Axes, optional
         Axes to draw in (a new figure if None).
     stretch : array_like, optional
-        Stretches; default 1 to 99 % of the lock-up stretch (or 1 to 8).
+        Stretches; default 1 to 99.5 % of the lock-up stretch (or 1 to 8).
 
     Returns
     -------

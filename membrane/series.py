@@ -275,6 +275,13 @@ class ArrudaBoyce(Material):
     chain stretch is ``sqrt(N)``).  The truncated series has no lock-up, so
     :attr:`max_stretch` is ``math.inf``.
 
+    Parameters
+    ----------
+    N : float
+        Number of chain segments (> 0; default 8).
+    strict : bool
+        Keyword only: check the consistency condition (default True).
+
     Examples
     --------
     >>> import membrane as m

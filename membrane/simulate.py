@@ -39,6 +39,13 @@ class SimulationResult:
         Time, stretch lam, rate lam' and voltage at the output points.
     membrane : CircularMembrane
         The simulated membrane.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> res = m.simulate(m.CircularMembrane(m.Gent(), chi=1.0), 0.2, t_final=5.0, n_points=11)
+    >>> res.t.shape, bool(abs(res.energy[-1] / res.energy[0] - 1) < 1e-8)
+    ((11,), True)
     """
 
     t: np.ndarray
@@ -55,7 +62,15 @@ class SimulationResult:
         return np.asarray(fn(x, self.phi.reshape(1, -1))[0]).ravel()
 
     def to_response(self) -> Any:
-        """The run as a ``control.TimeResponseData`` with named signals."""
+        """The run as a ``control.TimeResponseData`` with named signals.
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> res = m.simulate(m.CircularMembrane(m.Gent(), chi=1.0), 0.2, t_final=5.0)
+        >>> res.to_response().output_labels
+        ['stretch', 'rate']
+        """
         import control
 
         x = np.vstack([self.stretch, self.rate])
@@ -66,7 +81,24 @@ class SimulationResult:
         )
 
     def plot(self, ax: Any = None) -> Any:
-        """Stretch and voltage versus time; see :func:`membrane.plotting.simulation_plot`."""
+        """Stretch and voltage versus time; see :func:`membrane.plotting.simulation_plot`.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw in (a new figure if None).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> res = m.simulate(m.CircularMembrane(m.Gent(), chi=1.0), 0.2, t_final=5.0)
+        >>> res.plot().get_ylabel()
+        'stretch $\\\\lambda$ (-)'
+        """
         from .plotting import simulation_plot
 
         return simulation_plot(self, ax=ax)
