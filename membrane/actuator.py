@@ -527,7 +527,14 @@ class CircularMembrane:
         """
         self.material.check_stretch(stretch)
         lam = np.asarray(stretch, dtype=float)
-        ph = np.broadcast_to(finite_array("equilibrium_residual", "phi", phi), lam.shape)
+        ph = finite_array("equilibrium_residual", "phi", phi)
+        try:
+            ph = np.broadcast_to(ph, lam.shape)
+        except ValueError:
+            raise ValueError(
+                f"equilibrium_residual: phi of shape {ph.shape} does not broadcast to the "
+                f"shape {lam.shape} of stretch"
+            ) from None
         out = self.residual(lam.reshape(1, -1), ph.reshape(1, -1), self.chi)[0]
         res = np.asarray(out).reshape(lam.shape)
         return float(res) if res.ndim == 0 else res

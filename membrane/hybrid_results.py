@@ -207,6 +207,18 @@ class HybridBranch:
         >>> m.HybridBranch.from_points(h, [h.fold()], h.fold(), None).stretch.size
         1
         """
+        from .hybrid import HybridMembrane
+
+        instance("HybridBranch.from_points", "membrane", membrane, HybridMembrane,
+                 "a membrane.HybridMembrane")
+        if not (isinstance(points, (list, tuple)) and points
+                and all(isinstance(p, HybridPoint) for p in points)):
+            raise TypeError(f"HybridBranch.from_points: points must be a non-empty list of "
+                            f"HybridPoint, got {points!r}")
+        for name, value in (("fold", fold), ("wrinkling", wrinkling)):
+            if value is not None and not isinstance(value, HybridPoint):
+                raise TypeError(f"HybridBranch.from_points: {name} must be a HybridPoint or "
+                                f"None, got {value!r}")
         stretch = np.array([p.stretch for p in points])
         r_act = np.linspace(0.0, membrane.undeformed_active_radius, 25)[:-1]
         lam_r, lam_t = [], []

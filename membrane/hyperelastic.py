@@ -207,6 +207,8 @@ class Material(abc.ABC):
 
     # --------------------------------------------------------------- validation
     def __post_init__(self) -> None:
+        if not isinstance(self.strict, (bool, np.bool_)):
+            raise TypeError(f"{type(self).__name__}: strict must be a bool, got {self.strict!r}")
         self._validate()
         if self.strict:
             self._check_consistency()
@@ -319,6 +321,13 @@ class Material(abc.ABC):
         """
         a = _as_array(lam1, "lam1")
         b = a if lam2 is None else _as_array(lam2, "lam2")
+        try:
+            np.broadcast_shapes(a.shape, b.shape)
+        except ValueError:
+            raise ValueError(
+                f"{type(self).__name__}: stretches lam1 and lam2 must broadcast together, got "
+                f"shapes {a.shape} and {b.shape}"
+            ) from None
         for name, arr in (("lam1", a), ("lam2", b)):
             if not np.all(np.isfinite(arr)):
                 raise ValueError(

@@ -92,7 +92,7 @@ class Yeoh(Material):
         values = (0.5,) + (0.0,) * (n - 1) if xi is None else _coefficients("Yeoh", "xi", xi)
         _match("Yeoh", "xi", values, n_terms)
         object.__setattr__(self, "xi", values)
-        object.__setattr__(self, "strict", bool(strict))
+        object.__setattr__(self, "strict", strict)
         self.__post_init__()
 
     @property
@@ -152,7 +152,7 @@ class _PowerSeries(Material):
             raise ValueError(f"{owner}: every exponent alpha_i must be non-zero, got {al_v}")
         object.__setattr__(self, "mu", mu_v)
         object.__setattr__(self, "alpha", al_v)
-        object.__setattr__(self, "strict", bool(strict))
+        object.__setattr__(self, "strict", strict)
         self.__post_init__()
 
     @property
