@@ -10,6 +10,7 @@ import functools
 import math
 import pickle
 
+import control
 import numpy as np
 import pytest
 
@@ -73,6 +74,10 @@ MAKERS = {
     "HybridBranch": lambda: _hybrid().branch(step=0.1),
     "HybridPoint": lambda: _hybrid().branch(step=0.1).fold,
     "HybridProfile": lambda: _hybrid().profile(voltage=4e3),
+    # python-control exports (a control.StateSpace does not pickle in python-control 0.10.2,
+    # whatever its origin: StateSpace.__init__ stores a lambda)
+    "NonlinearIOSystem": lambda: m.to_nlsys(MEM),
+    "TimeResponseData": lambda: m.simulate(MEM, 0.2, t_final=2.0, n_points=11).to_response(),
     "FEResult": lambda: fe_voltage_sweep(GENT, [0.0, 2e3], prestretch=2.0, model="single",
                                          elements=(4, 0, 1)),
 }
@@ -90,6 +95,8 @@ def _use(obj):
         return list(obj.shoot(2.2, 2.0, 2.0))
     if isinstance(obj, m.SimulationResult):
         return list(obj.energy[:3])
+    if isinstance(obj, control.NonlinearIOSystem):
+        return list(obj.dynamics(0.0, [1.5, 0.1], [0.2]))
     return []
 
 
@@ -106,6 +113,13 @@ def _assert_same(a, b, path="obj"):
             _assert_same(x, y, f"{path}[{i}]")
     elif isinstance(a, float) and math.isnan(a):
         assert math.isnan(b), path
+    elif isinstance(a, control.NonlinearIOSystem):
+        assert (a.name, a.state_labels, a.input_labels, a.output_labels) == (
+            b.name, b.state_labels, b.input_labels, b.output_labels), path
+    elif isinstance(a, control.TimeResponseData):
+        for attr in ("time", "outputs", "states", "inputs"):
+            np.testing.assert_array_equal(getattr(a, attr), getattr(b, attr), err_msg=path)
+        assert a.output_labels == b.output_labels, path
     elif isinstance(a, m.Annulus):
         _assert_same(a.material, b.material, f"{path}.material")
         assert (a.ratio, a.length) == (b.ratio, b.length), path
