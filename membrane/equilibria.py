@@ -37,7 +37,13 @@ LOCKUP_MARGIN = 1e-12
 class _AxialStretch:
     """``axial_stretch`` of a point with an equibiaxial ``stretch`` (incompressibility)."""
 
+    phi: float
     stretch: float
+
+    def __post_init__(self) -> None:
+        owner = type(self).__name__
+        object.__setattr__(self, "phi", real(owner, "phi", self.phi))
+        object.__setattr__(self, "stretch", real(owner, "stretch", self.stretch, positive=True))
 
     @property
     def axial_stretch(self) -> float:
@@ -70,6 +76,12 @@ class Equilibrium(_AxialStretch):
     stretch: float
     stable: bool
 
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not isinstance(self.stable, (bool, np.bool_)):
+            raise TypeError(f"Equilibrium: stable must be a bool, got {self.stable!r}")
+        object.__setattr__(self, "stable", bool(self.stable))
+
 
 @dataclass(frozen=True)
 class Fold(_AxialStretch):
@@ -95,6 +107,13 @@ class Fold(_AxialStretch):
     phi: float
     stretch: float
     kind: FoldKind
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.kind not in ("snap-through", "snap-back"):
+            raise ValueError(
+                f"Fold: kind must be 'snap-through' or 'snap-back', got {self.kind!r}"
+            )
 
 
 def _check_membrane(membrane: object) -> CircularMembrane:
