@@ -26,6 +26,7 @@ import casadi as ca
 import numpy as np
 import scipy.constants
 
+from ._checks import finite_array, real
 from .hyperelastic import Material
 from .materials import Gent
 
@@ -39,20 +40,6 @@ __all__ = [
 
 #: Vacuum permittivity (F/m), CODATA (the dissertation rounds it to 8.854e-12, Sec. 5.5.3).
 EPSILON_0: float = scipy.constants.epsilon_0
-
-
-def _real(owner: str, name: str, value: Any, *, positive: bool = False,
-          nonnegative: bool = False) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-        raise TypeError(f"{owner}: {name} must be a real number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{owner}: {name} must be finite, got {value!r}")
-    if positive and value <= 0:
-        raise ValueError(f"{owner}: {name} must be positive (> 0), got {value!r}")
-    if nonnegative and value < 0:
-        raise ValueError(f"{owner}: {name} must be non-negative (>= 0), got {value!r}")
-    return value
 
 
 @dataclass(frozen=True)
@@ -87,7 +74,7 @@ class MembraneScales:
 
     def __post_init__(self) -> None:
         for name in ("shear_modulus", "permittivity", "density", "thickness", "radius"):
-            object.__setattr__(self, name, _real("MembraneScales", name, getattr(self, name),
+            object.__setattr__(self, name, real("MembraneScales", name, getattr(self, name),
                                                  positive=True))
 
     @property
@@ -111,33 +98,119 @@ class MembraneScales:
         return self.thickness / self.radius
 
     def phi(self, volts: Any) -> Any:
-        """Nondimensional voltage phi from volts."""
-        return np.asarray(volts, dtype=float) / self.voltage
+        """Nondimensional voltage phi from volts.
+
+        Parameters
+        ----------
+        volts : float or array_like
+            Voltage (V), finite.
+
+        Examples
+        --------
+        >>> s = MembraneScales(16.92e3, 4.14 * EPSILON_0, 590.0, 1e-3, 6.35e-3)
+        >>> round(float(s.phi(s.voltage)), 12)
+        1.0
+        """
+        return finite_array("MembraneScales.phi", "volts", volts) / self.voltage
 
     def volts(self, phi: Any) -> Any:
-        """Volts from the nondimensional voltage phi."""
-        return np.asarray(phi, dtype=float) * self.voltage
+        """Volts from the nondimensional voltage phi.
+
+        Parameters
+        ----------
+        phi : float or array_like
+            Nondimensional voltage, finite.
+
+        Examples
+        --------
+        >>> s = MembraneScales(16.92e3, 4.14 * EPSILON_0, 590.0, 1e-3, 6.35e-3)
+        >>> bool(s.volts(1.0) == s.voltage)
+        True
+        """
+        return finite_array("MembraneScales.volts", "phi", phi) * self.voltage
 
     def chi(self, load: Any) -> Any:
-        """Nondimensional load chi from the radial load P (N)."""
-        return np.asarray(load, dtype=float) / self.force
+        """Nondimensional load chi from the radial load P (N).
+
+        Parameters
+        ----------
+        load : float or array_like
+            Radial load P (N), finite.
+
+        Examples
+        --------
+        >>> s = MembraneScales(16.92e3, 4.14 * EPSILON_0, 590.0, 1e-3, 6.35e-3)
+        >>> round(float(s.chi(1.379)), 3)
+        2.043
+        """
+        return finite_array("MembraneScales.chi", "load", load) / self.force
 
     def load(self, chi: Any) -> Any:
-        """Radial load P (N) from chi."""
-        return float(chi) * self.force if np.ndim(chi) == 0 else np.asarray(chi) * self.force
+        """Radial load P (N) from chi.
+
+        Parameters
+        ----------
+        chi : float or array_like
+            Nondimensional load, finite.
+
+        Examples
+        --------
+        >>> s = MembraneScales(16.92e3, 4.14 * EPSILON_0, 590.0, 1e-3, 6.35e-3)
+        >>> round(s.load(2.043), 3)
+        1.379
+        """
+        arr = finite_array("MembraneScales.load", "chi", chi)
+        return float(arr) * self.force if arr.ndim == 0 else arr * self.force
 
     def tau(self, seconds: Any) -> Any:
-        """Nondimensional time tau from seconds."""
-        return np.asarray(seconds, dtype=float) / self.time
+        """Nondimensional time tau from seconds.
+
+        Parameters
+        ----------
+        seconds : float or array_like
+            Time (s), finite.
+
+        Examples
+        --------
+        >>> s = MembraneScales(16.92e3, 4.14 * EPSILON_0, 590.0, 1e-3, 6.35e-3)
+        >>> round(float(s.tau(s.time)), 12)
+        1.0
+        """
+        return finite_array("MembraneScales.tau", "seconds", seconds) / self.time
 
     def seconds(self, tau: Any) -> Any:
-        """Seconds from nondimensional time tau."""
-        return np.asarray(tau, dtype=float) * self.time
+        """Seconds from nondimensional time tau.
+
+        Parameters
+        ----------
+        tau : float or array_like
+            Nondimensional time, finite.
+
+        Examples
+        --------
+        >>> s = MembraneScales(16.92e3, 4.14 * EPSILON_0, 590.0, 1e-3, 6.35e-3)
+        >>> bool(s.seconds(1.0) == s.time)
+        True
+        """
+        return finite_array("MembraneScales.seconds", "tau", tau) * self.time
 
 
 @dataclass(frozen=True)
 class Elastomer:
     """A dielectric elastomer: shear modulus, Gent limit, relative permittivity and density.
+
+    Parameters
+    ----------
+    name : str
+        Trade name.
+    shear_modulus : float
+        Small-strain shear modulus mu (Pa).
+    Jm : float
+        Gent limiting invariant ``I1 - 3`` (-).
+    relative_permittivity : float
+        Dielectric constant eps_r (-).
+    density : float
+        Mass density rho (kg/m^3).
 
     Examples
     --------
@@ -150,6 +223,13 @@ class Elastomer:
     Jm: float  # Gent limiting invariant (-)
     relative_permittivity: float  # (-)
     density: float  # kg/m^3
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str):
+            raise TypeError(f"Elastomer: name must be a str, got {self.name!r}")
+        for name in ("shear_modulus", "Jm", "relative_permittivity", "density"):
+            object.__setattr__(self, name, real("Elastomer", name, getattr(self, name),
+                                                 positive=True))
 
     @property
     def permittivity(self) -> float:
@@ -203,11 +283,11 @@ class CircularMembrane:
             raise TypeError(
                 f"CircularMembrane: material must be a membrane.Material, got {self.material!r}"
             )
-        object.__setattr__(self, "chi", _real("CircularMembrane", "chi", self.chi,
+        object.__setattr__(self, "chi", real("CircularMembrane", "chi", self.chi,
                                               nonnegative=True))
-        object.__setattr__(self, "eta", _real("CircularMembrane", "eta", self.eta,
+        object.__setattr__(self, "eta", real("CircularMembrane", "eta", self.eta,
                                               nonnegative=True))
-        object.__setattr__(self, "damping", _real("CircularMembrane", "damping", self.damping,
+        object.__setattr__(self, "damping", real("CircularMembrane", "damping", self.damping,
                                                   nonnegative=True))
         if self.scales is not None and not isinstance(self.scales, MembraneScales):
             raise TypeError(f"CircularMembrane: scales must be MembraneScales, got {self.scales!r}")
@@ -257,6 +337,11 @@ class CircularMembrane:
         >>> round(mem.chi, 3), round(mem.load, 3)  # Sec. 5.7.1
         (2.043, 1.379)
         """
+        if not isinstance(material, Material):
+            raise TypeError(
+                f"CircularMembrane.from_physical: material must be a membrane.Material, got "
+                f"{material!r}"
+            )
         scales = MembraneScales(shear_modulus, permittivity, density, thickness, radius)
         if (load is None) == (prestretch is None):
             raise ValueError(
@@ -264,13 +349,18 @@ class CircularMembrane:
                 f"got load={load!r}, prestretch={prestretch!r}"
             )
         if load is not None:
-            load = _real("from_physical", "load", load, nonnegative=True)
+            load = real("from_physical", "load", load, nonnegative=True)
             chi = float(scales.chi(load))
         else:
-            prestretch = _real("from_physical", "prestretch", prestretch)
+            prestretch = real("from_physical", "prestretch", prestretch)
             if prestretch < 1:
                 raise ValueError(
                     f"from_physical: prestretch must be >= 1 (tensile load), got {prestretch!r}"
+                )
+            if not prestretch < material.max_stretch:
+                raise ValueError(
+                    f"from_physical: prestretch must be below the lock-up stretch "
+                    f"{material.max_stretch:.6g} of {material!r}, got {prestretch!r}"
                 )
             chi = 0.5 * float(material.material_function(prestretch))
         return cls(material, chi=chi, eta=scales.eta, damping=damping, scales=scales)
@@ -288,19 +378,83 @@ class CircularMembrane:
         return float(self._need_scales().load(self.chi))
 
     def phi_from_volts(self, volts: Any) -> Any:
-        """Nondimensional voltage from volts (needs scales)."""
+        """Nondimensional voltage from volts (needs scales).
+
+        Parameters
+        ----------
+        volts : float or array_like
+            Voltage (V).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> v = m.VHB4910
+        >>> mem = m.CircularMembrane.from_physical(
+        ...     v.material, v.shear_modulus, v.permittivity, v.density, thickness=1e-3,
+        ...     radius=6.35e-3, prestretch=2.0)
+        >>> round(float(mem.phi_from_volts(4600.0)), 4)  # three equilibria (Sec. 5.7.1)
+        0.2141
+        """
         return self._need_scales().phi(volts)
 
     def volts_from_phi(self, phi: Any) -> Any:
-        """Volts from the nondimensional voltage (needs scales)."""
+        """Volts from the nondimensional voltage (needs scales).
+
+        Parameters
+        ----------
+        phi : float or array_like
+            Nondimensional voltage.
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> v = m.VHB4910
+        >>> mem = m.CircularMembrane.from_physical(
+        ...     v.material, v.shear_modulus, v.permittivity, v.density, thickness=1e-3,
+        ...     radius=6.35e-3, prestretch=2.0)
+        >>> round(float(mem.volts_from_phi(mem.phi_from_volts(4600.0))), 6)
+        4600.0
+        """
         return self._need_scales().volts(phi)
 
     def tau_from_seconds(self, seconds: Any) -> Any:
-        """Nondimensional time from seconds (needs scales)."""
+        """Nondimensional time from seconds (needs scales).
+
+        Parameters
+        ----------
+        seconds : float or array_like
+            Time (s).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> v = m.VHB4910
+        >>> mem = m.CircularMembrane.from_physical(
+        ...     v.material, v.shear_modulus, v.permittivity, v.density, thickness=1e-3,
+        ...     radius=6.35e-3, prestretch=2.0)
+        >>> round(float(mem.tau_from_seconds(1e-3)), 4)
+        0.8433
+        """
         return self._need_scales().tau(seconds)
 
     def seconds_from_tau(self, tau: Any) -> Any:
-        """Seconds from nondimensional time (needs scales)."""
+        """Seconds from nondimensional time (needs scales).
+
+        Parameters
+        ----------
+        tau : float or array_like
+            Nondimensional time.
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> v = m.VHB4910
+        >>> mem = m.CircularMembrane.from_physical(
+        ...     v.material, v.shear_modulus, v.permittivity, v.density, thickness=1e-3,
+        ...     radius=6.35e-3, prestretch=2.0)
+        >>> round(float(mem.seconds_from_tau(mem.tau_from_seconds(1e-3))), 12)
+        0.001
+        """
         return self._need_scales().seconds(tau)
 
     # ------------------------------------------------------------------- model
@@ -355,35 +509,125 @@ class CircularMembrane:
         return self._casadi["residual"]
 
     def equilibrium_residual(self, stretch: Any, phi: Any) -> Any:
-        """Residual ``du/dlam - 2 phi^2 lam^3 - 2 chi`` of Eq. 5.8 (vectorised)."""
+        """Residual ``du/dlam - 2 phi^2 lam^3 - 2 chi`` of Eq. 5.8 (vectorised).
+
+        Parameters
+        ----------
+        stretch : float or array_like
+            Radial stretch (positive, before lock-up).
+        phi : float or array_like
+            Nondimensional voltage (finite; broadcast against ``stretch``).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+        >>> abs(mem.equilibrium_residual(mem.prestretch, 0.0)) < 1e-12
+        True
+        """
+        self.material.check_stretch(stretch)
         lam = np.asarray(stretch, dtype=float)
-        self.material.check_stretch(lam)
-        ph = np.broadcast_to(np.asarray(phi, dtype=float), lam.shape)
+        ph = finite_array("equilibrium_residual", "phi", phi)
+        try:
+            ph = np.broadcast_to(ph, lam.shape)
+        except ValueError:
+            raise ValueError(
+                f"equilibrium_residual: phi of shape {ph.shape} does not broadcast to the "
+                f"shape {lam.shape} of stretch"
+            ) from None
         out = self.residual(lam.reshape(1, -1), ph.reshape(1, -1), self.chi)[0]
         res = np.asarray(out).reshape(lam.shape)
         return float(res) if res.ndim == 0 else res
 
     def stiffness(self, stretch: Any, phi: Any) -> Any:
-        """Linearised stiffness ``2 dr/dlam = 2 d2u/dlam2 - 12 phi^2 lam^2`` (> 0: stable)."""
+        """Linearised stiffness ``2 dr/dlam = 2 d2u/dlam2 - 12 phi^2 lam^2`` (> 0: stable).
+
+        Parameters
+        ----------
+        stretch : float or array_like
+            Radial stretch (positive, before lock-up).
+        phi : float or array_like
+            Nondimensional voltage (finite).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+        >>> [bool(mem.stiffness(e.stretch, 0.3) > 0) for e in m.equilibria(mem, 0.3)]
+        [True, False, True]
+        """
+        self.material.check_stretch(stretch)
         lam = np.asarray(stretch, dtype=float)
-        self.material.check_stretch(lam)
-        return 2 * self.material.material_stiffness(lam) - 12 * np.asarray(phi) ** 2 * lam**2
+        phi = finite_array("stiffness", "phi", phi)
+        return 2 * self.material.material_stiffness(lam) - 12 * phi**2 * lam**2
 
     def phi_squared(self, stretch: Any) -> Any:
-        """Explicit equilibrium branch ``phi^2 = (du/dlam - 2 chi)/(2 lam^3)`` (Eq. 5.8)."""
+        """Explicit equilibrium branch ``phi^2 = (du/dlam - 2 chi)/(2 lam^3)`` (Eq. 5.8).
+
+        Parameters
+        ----------
+        stretch : float or array_like
+            Radial stretch (positive, before lock-up).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+        >>> round(float(mem.phi_squared(1.77) ** 0.5), 3)  # the snap-through, Sec. 5.6.1
+        0.369
+        """
         lam = np.asarray(stretch, dtype=float)
         return (self.material.material_function(lam) - 2 * self.chi) / (2 * lam**3)
 
     def energy(self, state: Any, phi: float) -> Any:
-        """Total energy ``(1/2) m lam'^2 + V`` at states of shape (2,) or (2, n)."""
-        x = np.asarray(state, dtype=float).reshape(2, -1)
+        """Total energy ``(1/2) m lam'^2 + V`` at states of shape (2,) or (2, n).
+
+        Parameters
+        ----------
+        state : array_like
+            ``[stretch, rate]``, shape (2,) or (2, n) (finite, stretch before lock-up).
+        phi : float
+            Nondimensional voltage (finite).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+        >>> bool(mem.energy([1.5, 0.0], 0.2) == mem.potential(1.5, 0.2))  # at rest: E = V
+        True
+        """
+        x = finite_array("CircularMembrane.energy", "state", state)
+        if x.ndim not in (1, 2) or x.shape[0] != 2:
+            raise ValueError(
+                f"CircularMembrane.energy: state must have shape (2,) or (2, n) "
+                f"([stretch, rate]), got shape {x.shape}"
+            )
+        self.material.check_stretch(x[0])
+        phi = real("CircularMembrane.energy", "phi", phi)
+        x = x.reshape(2, -1)
         e = np.asarray(self._casadi["energy"](x, phi)[0]).ravel()
         return float(e[0]) if np.ndim(state) == 1 else e
 
     def potential(self, stretch: Any, phi: float) -> Any:
-        """Potential ``V = 2u - phi^2 lam^4 - 4 chi lam`` (vectorised)."""
+        """Potential ``V = 2u - phi^2 lam^4 - 4 chi lam`` (vectorised).
+
+        Parameters
+        ----------
+        stretch : float or array_like
+            Radial stretch (positive, before lock-up).
+        phi : float or array_like
+            Nondimensional voltage (finite).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+        >>> round(float(mem.potential(1.0, 0.0)), 12)  # u(1) = 0, so V = -4 chi
+        -4.0
+        """
+        self.material.check_stretch(stretch)
         lam = np.asarray(stretch, dtype=float)
-        self.material.check_stretch(lam)
+        phi = finite_array("CircularMembrane.potential", "phi", phi)
         return 2 * self.material.strain_energy(lam) - phi**2 * lam**4 - 4 * self.chi * lam
 
     @functools.cached_property

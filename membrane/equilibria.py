@@ -21,6 +21,7 @@ from typing import Literal
 import numpy as np
 from scipy.optimize import brentq
 
+from ._checks import real
 from .actuator import CircularMembrane
 
 __all__ = ["DEFAULT_STRETCH_MAX", "Equilibrium", "Fold", "FoldKind", "equilibria", "folds"]
@@ -33,16 +34,16 @@ DEFAULT_STRETCH_MAX = 100.0
 LOCKUP_MARGIN = 1e-12
 
 
-@dataclass(frozen=True)
-class Equilibrium:
-    """One equilibrium: nondimensional voltage, radial stretch and stability.
-
-    ``stable`` is the sign of the linearised stiffness ``2 dr/dlam`` (positive: stable).
-    """
+class _AxialStretch:
+    """``axial_stretch`` of a point with an equibiaxial ``stretch`` (incompressibility)."""
 
     phi: float
     stretch: float
-    stable: bool
+
+    def __post_init__(self) -> None:
+        owner = type(self).__name__
+        object.__setattr__(self, "phi", real(owner, "phi", self.phi))
+        object.__setattr__(self, "stretch", real(owner, "stretch", self.stretch, positive=True))
 
     @property
     def axial_stretch(self) -> float:
@@ -51,17 +52,68 @@ class Equilibrium:
 
 
 @dataclass(frozen=True)
-class Fold:
-    """A fold (turning point) of the equilibrium curve: ``r = 0`` and ``dr/dlam = 0``."""
+class Equilibrium(_AxialStretch):
+    """One equilibrium: nondimensional voltage, radial stretch and stability.
+
+    Parameters
+    ----------
+    phi : float
+        Nondimensional voltage.
+    stretch : float
+        Radial (equibiaxial) stretch.
+    stable : bool
+        Sign of the linearised stiffness ``2 dr/dlam`` (positive: stable).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> eq = m.equilibria(m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0), 0.0)[0]
+    >>> round(eq.stretch, 3), eq.stable, round(eq.axial_stretch, 3)
+    (1.283, True, 0.608)
+    """
+
+    phi: float
+    stretch: float
+    stable: bool
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not isinstance(self.stable, (bool, np.bool_)):
+            raise TypeError(f"Equilibrium: stable must be a bool, got {self.stable!r}")
+        object.__setattr__(self, "stable", bool(self.stable))
+
+
+@dataclass(frozen=True)
+class Fold(_AxialStretch):
+    """A fold (turning point) of the equilibrium curve: ``r = 0`` and ``dr/dlam = 0``.
+
+    Parameters
+    ----------
+    phi : float
+        Nondimensional voltage at the fold (> 0).
+    stretch : float
+        Radial stretch at the fold.
+    kind : {"snap-through", "snap-back"}
+        Local maximum (snap-through) or minimum (snap-back) of ``phi`` along the curve.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> f = m.folds(m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0))[0]
+    >>> f.kind, round(f.phi, 3)
+    ('snap-through', 0.369)
+    """
 
     phi: float
     stretch: float
     kind: FoldKind
 
-    @property
-    def axial_stretch(self) -> float:
-        """Thickness stretch ``1/lam^2``."""
-        return 1.0 / self.stretch**2
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.kind not in ("snap-through", "snap-back"):
+            raise ValueError(
+                f"Fold: kind must be 'snap-through' or 'snap-back', got {self.kind!r}"
+            )
 
 
 def _check_membrane(membrane: object) -> CircularMembrane:
@@ -70,24 +122,13 @@ def _check_membrane(membrane: object) -> CircularMembrane:
     return membrane
 
 
-def _check_phi(phi: object) -> float:
-    if isinstance(phi, bool) or not isinstance(phi, (int, float, np.floating, np.integer)):
-        raise TypeError(f"phi must be a real number, got {phi!r}")
-    phi = float(phi)
-    if not math.isfinite(phi):
-        raise ValueError(f"phi must be finite, got {phi!r}")
-    return phi
-
-
 def stretch_range(membrane: CircularMembrane, stretch_max: float | None = None) -> tuple[float,
                                                                                           float]:
     """Admissible equibiaxial stretch interval ``[1, min(lock-up, stretch_max)]`` searched."""
     lock = membrane.max_stretch
     top = lock * (1 - LOCKUP_MARGIN) if math.isfinite(lock) else DEFAULT_STRETCH_MAX
     if stretch_max is not None:
-        if not (math.isfinite(stretch_max) and stretch_max > 1):
-            raise ValueError(f"stretch_max must be finite and > 1, got {stretch_max!r}")
-        top = min(top, float(stretch_max))
+        top = min(top, real("", "stretch_max", stretch_max, above=1.0))
     return 1.0, top
 
 
@@ -157,7 +198,7 @@ def equilibria(membrane: CircularMembrane, phi: float,
     [1.419, 2.924, 7.61]
     """
     membrane = _check_membrane(membrane)
-    phi = _check_phi(phi)
+    phi = real("equilibria", "phi", phi)
     lo, hi = stretch_range(membrane, stretch_max)
     crit = _critical_points(membrane, lo, hi)
     fold_fn = membrane._casadi["fold"]

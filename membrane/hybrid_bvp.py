@@ -32,6 +32,8 @@ import casadi as ca
 import numpy as np
 from scipy.integrate import solve_bvp
 
+from ._checks import finite_array, integer, real
+
 __all__ = ["Annulus", "AnnulusFailure"]
 
 #: CVODES tolerances of the shooting integrator.
@@ -39,7 +41,18 @@ ODE_TOL = 1e-12
 
 
 class AnnulusFailure(ValueError):
-    """The annulus problem has no admissible solution (lock-up, ``lam_r <= 0``, no convergence)."""
+    """The annulus problem has no admissible solution (lock-up, ``lam_r <= 0``, no convergence).
+
+    A subclass of ``ValueError``: the message says at which active stretch and why.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> m.Annulus(m.Gent(Jm=138.8), 4.8).shoot(2.5, 2.0, -0.1)
+    Traceback (most recent call last):
+    ...
+    membrane.hybrid_bvp.AnnulusFailure: annulus: start q0=-0.1 is not admissible at lam_a=2.5
+    """
 
 
 class Annulus:
@@ -63,8 +76,11 @@ class Annulus:
     """
 
     def __init__(self, material: Any, ratio: float) -> None:
+        if not (callable(getattr(material, "energy", None))
+                and callable(getattr(material, "check_stretch", None))):
+            raise TypeError(f"Annulus: material must be a membrane.Material, got {material!r}")
         self.material = material
-        self.ratio = float(ratio)
+        self.ratio = real("Annulus", "ratio", ratio, above=1.0)
         self.length = math.log(self.ratio)
 
     def __getstate__(self) -> dict[str, Any]:
@@ -99,14 +115,53 @@ class Annulus:
         }
 
     def stress(self, lam_r: Any, lam_t: Any) -> tuple[np.ndarray, ...]:
-        """Nominal stresses and stiffnesses ``(s_r, s_t, W_rr, W_rt)`` over mu (vectorised)."""
+        """Nominal stresses and stiffnesses ``(s_r, s_t, W_rr, W_rt)`` over mu (vectorised).
+
+        Parameters
+        ----------
+        lam_r, lam_t : float or array_like
+            Radial and hoop stretches (positive, before lock-up; broadcast).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> a = m.Annulus(m.Gent(Jm=138.8), 4.8)
+        >>> s_r, s_t, w_rr, w_rt = a.stress(2.0, 2.0)
+        >>> bool(s_r == s_t)  # equibiaxial: equal stresses
+        True
+        """
+        self.material.check_stretch(lam_r, lam_t)
         a, b = np.broadcast_arrays(np.asarray(lam_r, float), np.asarray(lam_t, float))
         out = self._fun["stress"](a.reshape(1, -1), b.reshape(1, -1))
         return tuple(np.asarray(o).reshape(a.shape) for o in out)
 
     def profile(self, lam_a: float, q: float, s: np.ndarray) -> np.ndarray:
-        """State ``(lam_t, lam_r)`` at the points ``s`` (ascending from 0), shape (2, len(s))."""
-        s = np.asarray(s, float)
+        """State ``(lam_t, lam_r)`` at the points ``s`` (ascending from 0), shape (2, len(s)).
+
+        Parameters
+        ----------
+        lam_a : float
+            Active stretch, the hoop stretch ``lam_t`` at the interface ``s = 0``.
+        q : float
+            Radial stretch ``lam_r`` just outside the interface (from :meth:`shoot`).
+        s : array_like
+            Points ``s = ln(R/R1)``, strictly increasing from 0 (at least 2).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> a = m.Annulus(m.Gent(Jm=138.8), 4.8)
+        >>> a.profile(2.0, 2.0, [0.0, 0.5, a.length]).round(12)  # uniform at lam_a = prestretch
+        array([[2., 2., 2.],
+               [2., 2., 2.]])
+        """
+        lam_a, q = self._start("Annulus.profile", lam_a, q)
+        s = finite_array("Annulus.profile", "s", s, ndim=1)
+        if s.size < 2 or s[0] != 0 or np.any(np.diff(s) <= 0):
+            raise ValueError(
+                f"Annulus.profile: s must be at least 2 strictly increasing points from 0, "
+                f"got {s!r}"
+            )
         key = tuple(s)
         grid = self._grids.get(key)
         if grid is None:
@@ -118,6 +173,12 @@ class Annulus:
         except RuntimeError as exc:
             raise AnnulusFailure(f"annulus integration failed at lam_a={lam_a!r}: {exc}") from None
         return np.column_stack([[lam_a, q], yf])
+
+    def _start(self, owner: str, lam_a: Any, q: Any) -> tuple[float, float]:
+        lam_a = real(owner, "lam_a", lam_a, positive=True)
+        q = real(owner, "q", q, positive=True)
+        self.material.check_stretch(q, lam_a)
+        return lam_a, q
 
     # ---------------------------------------------------------------- shooting
     def _end(self, lam_a: float, q: float) -> tuple[np.ndarray, np.ndarray] | None:
@@ -140,6 +201,17 @@ class Annulus:
         sensitivity; a step that leaves the admissible set (``lam_r <= 0``,
         lock-up, integrator failure) is halved.
 
+        Parameters
+        ----------
+        lam_a : float
+            Active stretch (hoop stretch at the interface).
+        prestretch : float
+            Hoop stretch held by the ring.
+        q0 : float
+            Start of the Newton iteration (e.g. the previous branch point).
+        tol : float
+            Tolerance on ``lam_t(R2) - prestretch``, relative to ``max(1, prestretch)``.
+
         Returns
         -------
         q, dq_dlam : float
@@ -148,16 +220,31 @@ class Annulus:
         Raises
         ------
         AnnulusFailure
-            If no admissible solution is found from the start ``q0``.
+            If no admissible solution is found from the start ``q0``, or the
+            solution is at or past the lock-up at the interface or at the ring.
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> a = m.Annulus(m.Gent(Jm=138.8), 4.8)
+        >>> q, dq = a.shoot(2.5, 2.0, 2.0)
+        >>> bool(q < 2.0 and dq < 0)  # the annulus is pulled inwards: lam_r < lam_t
+        True
         """
-        q = float(q0)
+        lam_a = real("Annulus.shoot", "lam_a", lam_a, positive=True)
+        prestretch = real("Annulus.shoot", "prestretch", prestretch, positive=True)
+        q0 = real("Annulus.shoot", "q0", q0)
+        tol = real("Annulus.shoot", "tol", tol, positive=True)
+        self.material.check_stretch(lam_a)
+        self.material.check_stretch(prestretch)
+        q = q0
         cur = self._end(lam_a, q)
         if cur is None:
             raise AnnulusFailure(f"annulus: start q0={q0!r} is not admissible at lam_a={lam_a!r}")
         for _ in range(60):
             g = cur[0][0] - prestretch
             if abs(g) <= tol * max(1.0, prestretch):
-                return q, float(-cur[1][0, 0] / cur[1][0, 1])
+                return self._admissible(lam_a, q, cur)
             dq = -g / cur[1][0, 1]
             for _ in range(30):
                 trial = self._end(lam_a, q + dq)
@@ -166,7 +253,7 @@ class Annulus:
                 dq *= 0.5
             else:  # no decrease: accept at the integrator's noise floor, else fail
                 if abs(g) <= 1e-10 * max(1.0, prestretch):
-                    return q, float(-cur[1][0, 0] / cur[1][0, 1])
+                    return self._admissible(lam_a, q, cur)
                 break
             q, cur = q + dq, trial
         raise AnnulusFailure(
@@ -174,14 +261,62 @@ class Annulus:
             "is near the lock-up or lam_r -> 0"
         )
 
+    def _admissible(self, lam_a: float, q: float,
+                    cur: tuple[np.ndarray, np.ndarray]) -> tuple[float, float]:
+        """``(q, dq/dlam_a)`` after checking the lock-up at both edges of the annulus."""
+        (lam_t_end, lam_r_end), jac = cur
+        try:
+            self.material.check_stretch(np.array([q, lam_r_end]), np.array([lam_a, lam_t_end]))
+        except ValueError as exc:
+            raise AnnulusFailure(f"annulus solution at lam_a={lam_a!r} is inadmissible: "
+                                 f"{exc}") from None
+        return q, float(-jac[0, 0] / jac[0, 1])
+
     # ----------------------------------------------------------- collocation
     def solve_collocation(self, lam_a: float, prestretch: float, guess: np.ndarray | None = None,
                           nodes: int = 41, tol: float = 1e-10) -> Any:
         """Solve the same BVP with ``scipy.integrate.solve_bvp``; returns its result object.
 
-        ``guess`` is the state ``(lam_t, lam_r)`` at ``nodes`` equally spaced points;
-        the default is the linear interpolation between the two boundary values.
+        Parameters
+        ----------
+        lam_a : float
+            Active stretch (``lam_t`` at the interface).
+        prestretch : float
+            Hoop stretch held by the ring.
+        guess : array_like, optional
+            State ``(lam_t, lam_r)`` at ``nodes`` equally spaced points, shape
+            ``(2, nodes)``; default the linear interpolation between the two
+            boundary values.
+        nodes : int
+            Initial mesh nodes (>= 2).
+        tol : float
+            Collocation tolerance of ``solve_bvp``.
+
+        Returns
+        -------
+        scipy.integrate._bvp.BVPResult
+            With ``sol.y[1, 0]`` the interface radial stretch.
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> a = m.Annulus(m.Gent(Jm=138.8), 4.8)
+        >>> sol = a.solve_collocation(2.5, 2.0)
+        >>> bool(abs(sol.y[1, 0] - a.shoot(2.5, 2.0, 2.0)[0]) < 1e-8)  # the two solvers agree
+        True
         """
+        owner = "Annulus.solve_collocation"
+        lam_a = real(owner, "lam_a", lam_a, positive=True)
+        prestretch = real(owner, "prestretch", prestretch, positive=True)
+        self.material.check_stretch(lam_a)
+        self.material.check_stretch(prestretch)
+        nodes = integer(owner, "nodes", nodes, minimum=2)
+        tol = real(owner, "tol", tol, positive=True)
+        if guess is not None:
+            guess = finite_array(owner, "guess", guess)
+            if guess.shape != (2, nodes):
+                raise ValueError(f"{owner}: guess must have shape (2, nodes) = (2, {nodes}), got "
+                                 f"{guess.shape}")
         s = np.linspace(0.0, self.length, nodes)
         if guess is None:
             guess = np.vstack([np.linspace(lam_a, prestretch, nodes),

@@ -8,6 +8,8 @@ from typing import Any
 
 import numpy as np
 
+from ._checks import instance, integer
+
 __all__ = ["HybridBranch", "HybridPoint", "HybridProfile", "hybrid_plot", "hybrid_profile_plot"]
 
 
@@ -29,6 +31,14 @@ class HybridPoint:
         ``lam_r`` just outside the interface and at the ring.
     interface_force : float
         Radial force the annulus exerts on the active disk (N).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0)
+    >>> f = h.fold()
+    >>> round(f.voltage / 1e3, 2), f.stable, f.taut
+    (6.54, False, True)
     """
 
     stretch: float
@@ -45,8 +55,32 @@ class HybridPoint:
 class HybridProfile:
     """Radial profiles at one equilibrium; ``radius`` is the undeformed R (m), 0 to R2.
 
-    ``s_r``, ``s_t`` are the nominal stresses over mu.  ``.plot(ax=None)`` draws
-    lam_r, lam_t (and lam_z) versus R (Fig. 5.14 style).
+    ``.plot(ax=None)`` draws lam_r, lam_t (and lam_z) versus R (Fig. 5.14 style).
+
+    Parameters
+    ----------
+    voltage, phi : float
+        SI (V) and nondimensional voltage.
+    stretch : float
+        Active stretch.
+    radius : ndarray
+        Undeformed radii R (m), 0 to R2.
+    lam_r, lam_t, lam_z : ndarray
+        Radial, hoop and axial stretch at ``radius``.
+    s_r, s_t : ndarray
+        Nominal radial and hoop stresses over mu.
+    active_radius : float
+        Undeformed electrode radius R1 (m).
+    taut, stable : bool
+        Both principal stresses tensile; stable under voltage control.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0)
+    >>> p = h.profile(voltage=4e3)
+    >>> round(p.stretch, 2), round(float(p.lam_t[-1]), 9)  # lam_t = prestretch at the ring
+    (2.14, 2.0)
     """
 
     voltage: float
@@ -63,7 +97,24 @@ class HybridProfile:
     stable: bool
 
     def plot(self, ax: Any = None) -> Any:
-        """Draw the profiles; returns the Axes."""
+        """Draw the profiles (:func:`hybrid_profile_plot`); returns the Axes.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw into (a new figure if None).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0)
+        >>> h.profile(voltage=4e3).plot().get_ylabel()
+        'stretch (-)'
+        """
         return hybrid_profile_plot([self], ax=ax)
 
 
@@ -93,6 +144,14 @@ class HybridBranch:
         Snap-through of the single-active model (only stretch/voltage/phi are meaningful).
     prestretch, active_radius : float
         Pre-stretch and undeformed active radius (m).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0)
+    >>> b = h.branch()
+    >>> bool(b.stable[0] and b.taut[0]), b.lam_r.shape[1] == b.radius.size
+    (True, True)
     """
 
     stretch: np.ndarray
@@ -126,7 +185,40 @@ class HybridBranch:
     @classmethod
     def from_points(cls, membrane: Any, points: list[HybridPoint], fold: HybridPoint | None,
                     wrinkling: HybridPoint | None) -> HybridBranch:
-        """Assemble a branch from its points (profiles recomputed on a common grid)."""
+        """Assemble a branch from its points (profiles recomputed on a common grid).
+
+        Parameters
+        ----------
+        membrane : HybridMembrane
+            The actuator the points belong to.
+        points : list of HybridPoint
+            Branch points, sorted by stretch.
+        fold, wrinkling : HybridPoint or None
+            The fold and the wrinkling onset (also among ``points``), if found.
+
+        Returns
+        -------
+        HybridBranch
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0)
+        >>> m.HybridBranch.from_points(h, [h.fold()], h.fold(), None).stretch.size
+        1
+        """
+        from .hybrid import HybridMembrane
+
+        instance("HybridBranch.from_points", "membrane", membrane, HybridMembrane,
+                 "a membrane.HybridMembrane")
+        if not (isinstance(points, (list, tuple)) and points
+                and all(isinstance(p, HybridPoint) for p in points)):
+            raise TypeError(f"HybridBranch.from_points: points must be a non-empty list of "
+                            f"HybridPoint, got {points!r}")
+        for name, value in (("fold", fold), ("wrinkling", wrinkling)):
+            if value is not None and not isinstance(value, HybridPoint):
+                raise TypeError(f"HybridBranch.from_points: {name} must be a HybridPoint or "
+                                f"None, got {value!r}")
         stretch = np.array([p.stretch for p in points])
         r_act = np.linspace(0.0, membrane.undeformed_active_radius, 25)[:-1]
         lam_r, lam_t = [], []
@@ -138,7 +230,7 @@ class HybridBranch:
         mf = membrane.material.material_function
         chi = membrane.single_active_chi
         phi_s = np.sqrt(np.maximum((np.asarray(mf(stretch)) / 2 - chi) / stretch**3, 0.0))
-        single_fold = _single_active_fold(membrane, stretch, phi_s)
+        single_fold = _single_active_fold(membrane)
         return cls(
             stretch=stretch, phi=np.array([p.phi for p in points]),
             voltage=np.array([p.voltage for p in points]),
@@ -152,12 +244,51 @@ class HybridBranch:
             active_radius=membrane.undeformed_active_radius)
 
     def plot(self, ax: Any = None) -> Any:
-        """Voltage-stretch curve against the single-active model (Fig. 5.16 style)."""
+        """Voltage-stretch curve against the single-active model (Fig. 5.16 style).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw into (a new figure if None).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0)
+        >>> h.branch().plot().get_ylabel()
+        'voltage $\\\\Phi$ (kV)'
+        """
         return hybrid_plot(self, ax=ax)
 
     def plot_profiles(self, ax: Any = None, count: int = 5) -> Any:
-        """Profiles lam_r, lam_t at ``count`` voltages of the stable taut branch (Fig. 5.14)."""
+        """Profiles lam_r, lam_t at ``count`` voltages of the stable taut branch (Fig. 5.14).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw into (a new figure if None).
+        count : int
+            Number of profiles (>= 1), evenly spread over the stable taut points.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> h = m.HybridMembrane(m.Gent(Jm=138.8), prestretch=2.0)
+        >>> h.branch().plot_profiles(count=3).get_xlabel()
+        'undeformed radius R (mm)'
+        """
+        count = integer("HybridBranch.plot_profiles", "count", count, minimum=1)
         idx = np.flatnonzero(self.valid)
+        if idx.size == 0:
+            raise ValueError("HybridBranch.plot_profiles: the branch has no stable taut point")
         pick = idx[np.linspace(0, idx.size - 1, count).round().astype(int)]
         profiles = [
             HybridProfile(voltage=self.voltage[i], phi=self.phi[i], stretch=self.stretch[i],
@@ -170,26 +301,21 @@ class HybridBranch:
         return hybrid_profile_plot(profiles, ax=ax)
 
 
-def _single_active_fold(membrane: Any, stretch: np.ndarray, phi: np.ndarray) -> HybridPoint | None:
-    """Snap-through of the constant-force model: maximum of phi(lam), refined by brentq."""
-    from scipy.optimize import brentq
+def _single_active_fold(membrane: Any) -> HybridPoint | None:
+    """Snap-through of the constant-force model with the same pre-stretch (:func:`folds`)."""
+    from .actuator import CircularMembrane
+    from .equilibria import folds
 
-    mat, chi = membrane.material, membrane.single_active_chi
-
-    def dphi2(x: float) -> float:  # d/dlam [(u'/2 - chi)/lam^3]
-        return float(mat.material_stiffness(x)) / 2 / x**3 - 3 * (
-            float(mat.material_function(x)) / 2 - chi) / x**4
-
-    lam = np.linspace(membrane.prestretch * 1.0001, 0.98 * min(mat.max_stretch, 50.0), 400)
-    d = np.array([dphi2(x) for x in lam])
-    sign = np.flatnonzero((d[:-1] > 0) & (d[1:] <= 0))
-    if sign.size == 0:
+    chi = membrane.single_active_chi
+    single = CircularMembrane(membrane.material, chi=chi)
+    through = [f for f in folds(single)
+               if f.kind == "snap-through" and f.stretch > membrane.prestretch]
+    if not through:
         return None
-    x = brentq(dphi2, lam[sign[0]], lam[sign[0] + 1], xtol=1e-12)
-    p = math.sqrt((float(mat.material_function(x)) / 2 - chi) / x**3)
-    return HybridPoint(stretch=x, phi=p, voltage=p * membrane.voltage_scale, stable=False,
-                       taut=True, interface_radial_stretch=math.nan, ring_radial_stretch=math.nan,
-                       interface_force=chi * membrane.force_scale)
+    f = through[0]
+    return HybridPoint(stretch=f.stretch, phi=f.phi, voltage=f.phi * membrane.voltage_scale,
+                       stable=False, taut=True, interface_radial_stretch=math.nan,
+                       ring_radial_stretch=math.nan, interface_force=chi * membrane.force_scale)
 
 
 def hybrid_plot(branch: HybridBranch, ax: Any = None) -> Any:
@@ -216,10 +342,10 @@ def hybrid_plot(branch: HybridBranch, ax: Any = None) -> Any:
     >>> ax.get_xlabel()
     'active stretch $\\\\lambda$ (-)'
     """
-    import matplotlib.pyplot as plt
+    from .plotting import _axes
 
-    if ax is None:
-        _, ax = plt.subplots()
+    instance("hybrid_plot", "branch", branch, HybridBranch, "a membrane.HybridBranch")
+    ax = _axes(ax)
     kv = branch.voltage / 1e3
     for mask, style, label in ((branch.valid, "-", "hybrid, stable"),
                                (~branch.stable & branch.taut, "--", "hybrid, unstable"),
@@ -267,10 +393,13 @@ def hybrid_profile_plot(profiles: list[HybridProfile], ax: Any = None) -> Any:
     >>> ax.get_xlabel()
     'undeformed radius R (mm)'
     """
-    import matplotlib.pyplot as plt
+    from .plotting import _axes
 
-    if ax is None:
-        _, ax = plt.subplots()
+    if not (isinstance(profiles, (list, tuple)) and profiles
+            and all(isinstance(p, HybridProfile) for p in profiles)):
+        raise TypeError(f"hybrid_profile_plot: profiles must be a non-empty list of "
+                        f"membrane.HybridProfile, got {profiles!r}")
+    ax = _axes(ax)
     for i, p in enumerate(profiles):
         c = f"C{i % 10}"
         mm = p.radius * 1e3

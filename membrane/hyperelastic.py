@@ -20,11 +20,14 @@ from __future__ import annotations
 import abc
 import functools
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import casadi as ca
 import numpy as np
+
+from ._checks import real
 
 __all__ = ["Material", "invariants"]
 
@@ -94,6 +97,17 @@ class Material(abc.ABC):
     shear modulus implied by the coefficients, 1 when consistent) and
     :meth:`_rescaled`.  ``strict=False`` skips the consistency check (use it
     to build a raw fit, then call :meth:`normalized`).
+
+    Parameters
+    ----------
+    strict : bool
+        Keyword only: check the small-strain consistency condition (default True).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> isinstance(m.Gent(), m.Material), m.Gent().shear_ratio
+    (True, 1.0)
     """
 
     strict: bool = field(default=True, kw_only=True, repr=False, compare=False)
@@ -101,11 +115,35 @@ class Material(abc.ABC):
     # ----------------------------------------------------------------- contract
     @abc.abstractmethod
     def energy(self, lam1: Any, lam2: Any) -> Any:
-        """Strain energy density over mu as a casadi expression of the in-plane stretches."""
+        """Strain energy density over mu as a casadi expression of the in-plane stretches.
+
+        Parameters
+        ----------
+        lam1, lam2 : float or casadi SX/MX
+            In-plane principal stretches (``lam3 = 1/(lam1 lam2)``).
+
+        Returns
+        -------
+        float or casadi SX/MX
+            ``W(lam1, lam2)/mu``; no validation (see :meth:`check_stretch`).
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> m.NeoHookean().energy(1.0, 1.0)
+        0.0
+        """
 
     @abc.abstractmethod
     def consistency(self) -> tuple[str, float, float]:
-        """Return ``(condition, value, target)`` of the small-strain consistency condition."""
+        """Return ``(condition, value, target)`` of the small-strain consistency condition.
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> m.MooneyRivlin(xi1=0.4, xi2=0.1).consistency()
+        ('xi1 + xi2 = 1/2', 0.5, 0.5)
+        """
 
     @abc.abstractmethod
     def _rescaled(self, factor: float) -> Material:
@@ -148,6 +186,11 @@ class Material(abc.ABC):
         ...     float(m.Gent(Jm=138.8).strain_energy(2.0)), 6)
         True
         """
+        if not isinstance(parameters, Mapping):
+            raise TypeError(
+                f"{type(self).__name__}.parametric_energy: parameters must be a dict of "
+                f"values by name, got {parameters!r}"
+            )
         current: dict[str, Any] = dict(self.parameters)
         unknown = sorted(set(parameters) - set(current))
         if unknown:
@@ -164,6 +207,8 @@ class Material(abc.ABC):
 
     # --------------------------------------------------------------- validation
     def __post_init__(self) -> None:
+        if not isinstance(self.strict, (bool, np.bool_)):
+            raise TypeError(f"{type(self).__name__}: strict must be a bool, got {self.strict!r}")
         self._validate()
         if self.strict:
             self._check_consistency()
@@ -233,7 +278,8 @@ class Material(abc.ABC):
                 f"{type(self).__name__}.with_parameters: unknown parameter(s) {unknown}; "
                 f"valid names are {sorted(current)}"
             )
-        current.update({k: float(v) for k, v in values.items()})
+        owner = f"{type(self).__name__}.with_parameters"
+        current.update({k: real(owner, k, v) for k, v in values.items()})
         return self._from_parameters(current, strict)
 
     # ------------------------------------------------------------------ lock-up
@@ -275,6 +321,13 @@ class Material(abc.ABC):
         """
         a = _as_array(lam1, "lam1")
         b = a if lam2 is None else _as_array(lam2, "lam2")
+        try:
+            np.broadcast_shapes(a.shape, b.shape)
+        except ValueError:
+            raise ValueError(
+                f"{type(self).__name__}: stretches lam1 and lam2 must broadcast together, got "
+                f"shapes {a.shape} and {b.shape}"
+            ) from None
         for name, arr in (("lam1", a), ("lam2", b)):
             if not np.all(np.isfinite(arr)):
                 raise ValueError(
@@ -331,8 +384,19 @@ class Material(abc.ABC):
         res = [np.asarray(o, dtype=float).reshape(shape) for o in out]
         return [r if r.shape else float(r) for r in res]
 
+    def _equibiaxial(self, lam: Any, index: int) -> Any:
+        """Output ``index`` (0: u, 1: du/dlam, 2: d2u/dlam2) at checked equibiaxial stretches."""
+        a = _as_array(lam, "lam")
+        self.check_stretch(a)
+        return self._eval("equibiaxial", a)[index]
+
     def strain_energy(self, lam: Any) -> Any:
         """Equibiaxial energy ``u(lam) = energy(lam, lam)`` (over mu); vectorised.
+
+        Parameters
+        ----------
+        lam : float or array_like
+            Equibiaxial stretch (positive, before lock-up).
 
         Examples
         --------
@@ -340,9 +404,7 @@ class Material(abc.ABC):
         >>> float(m.NeoHookean().strain_energy(1.0))
         0.0
         """
-        a = _as_array(lam, "lam")
-        self.check_stretch(a)
-        return self._eval("equibiaxial", a)[0]
+        return self._equibiaxial(lam, 0)
 
     def material_function(self, lam: Any) -> Any:
         """Equibiaxial material function ``du/dlam`` of Eq. 5.8, by AD; vectorised.
@@ -358,12 +420,15 @@ class Material(abc.ABC):
         >>> round(float(m.NeoHookean().material_function(2.0)), 6)  # 2 (2 - 2^-5)
         3.9375
         """
-        a = _as_array(lam, "lam")
-        self.check_stretch(a)
-        return self._eval("equibiaxial", a)[1]
+        return self._equibiaxial(lam, 1)
 
     def material_stiffness(self, lam: Any) -> Any:
         """Derivative ``d2u/dlam2`` of the material function, by AD (12 at lam = 1 if consistent).
+
+        Parameters
+        ----------
+        lam : float or array_like
+            Equibiaxial stretch (positive, before lock-up).
 
         Examples
         --------
@@ -371,15 +436,18 @@ class Material(abc.ABC):
         >>> float(m.NeoHookean().material_stiffness(1.0))
         12.0
         """
-        a = _as_array(lam, "lam")
-        self.check_stretch(a)
-        return self._eval("equibiaxial", a)[2]
+        return self._equibiaxial(lam, 2)
 
     def stresses(self, lam1: Any, lam2: Any) -> tuple[Any, Any]:
         """Nominal (first Piola) in-plane stresses ``(dW/dlam1, dW/dlam2)/mu``, by AD.
 
         The through-thickness stress is zero (the pressure is eliminated by
         ``lam3 = 1/(lam1 lam2)``).
+
+        Parameters
+        ----------
+        lam1, lam2 : float or array_like
+            In-plane principal stretches (positive, before lock-up; broadcast).
 
         Examples
         --------
@@ -396,6 +464,11 @@ class Material(abc.ABC):
     def stress_jacobian(self, lam1: Any, lam2: Any) -> np.ndarray:
         """Jacobian ``d(s1, s2)/d(lam1, lam2)`` of :meth:`stresses`, shape ``(..., 2, 2)``.
 
+        Parameters
+        ----------
+        lam1, lam2 : float or array_like
+            In-plane principal stretches (positive, before lock-up; broadcast).
+
         Examples
         --------
         >>> import membrane as m
@@ -410,7 +483,18 @@ class Material(abc.ABC):
         return np.stack([np.stack([j11, j12], -1), np.stack([j12, j22], -1)], -2)
 
     def plot(self, ax: Any = None, stretch: Any = None) -> Any:
-        """Material function versus stretch (Fig. 5.4b), by :func:`membrane.plotting.material_plot`
+        """Material function versus stretch (Fig. 5.4b), by :func:`membrane.plotting.material_plot`.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw in (a new figure if None).
+        stretch : array_like, optional
+            Stretches; default 1 to 99.5 % of the lock-up stretch (or 1 to 8).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
 
         Examples
         --------

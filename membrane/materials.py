@@ -19,12 +19,12 @@ The series models (``Yeoh``, ``Ogden``, ``LopezPamies``, ``ArrudaBoyce``) live i
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 from typing import Any
 
 import casadi as ca
 
+from ._checks import real
 from .hyperelastic import Material, invariants
 from .series import ArrudaBoyce, LopezPamies, Ogden, Yeoh
 
@@ -41,15 +41,6 @@ __all__ = [
     "Yeoh",
     "invariants",
 ]
-
-
-def _check_real(owner: str, name: str, value: Any, positive: bool = False) -> None:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise TypeError(f"{owner}: {name} must be a real number, got {value!r}")
-    if not math.isfinite(value):
-        raise ValueError(f"{owner}: {name} must be finite, got {value!r}")
-    if positive and value <= 0:
-        raise ValueError(f"{owner}: {name} must be positive (> 0), got {value!r}")
 
 
 class _Simple(Material):
@@ -70,12 +61,18 @@ class _Simple(Material):
     def _validate(self) -> None:
         for f in dataclasses.fields(self):
             if f.name != "strict":
-                _check_real(type(self).__name__, f.name, getattr(self, f.name))
+                object.__setattr__(self, f.name,
+                                   real(type(self).__name__, f.name, getattr(self, f.name)))
 
 
 @dataclass(frozen=True)
 class NeoHookean(_Simple):
     """Neo-Hookean, Eq. 5.10: ``u/mu = (I1 - 3)/2``; ``du/dlam = 2 (lam - lam^-5)`` (Eq. 5.11).
+
+    Parameters
+    ----------
+    strict : bool
+        Keyword only: check the consistency condition (default True).
 
     Examples
     --------
@@ -98,6 +95,13 @@ class NeoHookean(_Simple):
 @dataclass(frozen=True)
 class MooneyRivlin(_Simple):
     """Mooney-Rivlin, Eq. 5.12: ``u/mu = xi1 (I1 - 3) + xi2 (I2 - 3)`` with ``xi1 + xi2 = 1/2``.
+
+    Parameters
+    ----------
+    xi1, xi2 : float
+        ``C1/mu`` and ``C2/mu`` (default neo-Hookean, 1/2 and 0).
+    strict : bool
+        Keyword only: check the consistency condition (default True).
 
     Examples
     --------
@@ -123,6 +127,13 @@ class MooneyRivlin(_Simple):
 @dataclass(frozen=True)
 class GentThomas(_Simple):
     """Gent-Thomas, Eq. 5.14: ``u/mu = xi1 (I1 - 3) + xi2 ln(I2/3)`` with ``xi1 + xi2/3 = 1/2``.
+
+    Parameters
+    ----------
+    xi1, xi2 : float
+        Coefficients over mu (default neo-Hookean, 1/2 and 0).
+    strict : bool
+        Keyword only: check the consistency condition (default True).
 
     Examples
     --------
@@ -152,6 +163,13 @@ class Gent(_Simple):
     Lock-up at ``I1 - 3 = Jm``; :attr:`max_stretch` is the equibiaxial lock-up
     stretch.  VHB 4910: ``Jm = 138.8`` (Sec. 5.5.3).
 
+    Parameters
+    ----------
+    Jm : float
+        Limiting value of ``I1 - 3`` (> 0; default 138.8).
+    strict : bool
+        Keyword only: check the consistency condition (default True).
+
     Examples
     --------
     >>> import membrane as m
@@ -162,7 +180,7 @@ class Gent(_Simple):
     Jm: float = 138.8
 
     def _validate(self) -> None:
-        _check_real("Gent", "Jm", self.Jm, positive=True)
+        object.__setattr__(self, "Jm", real("Gent", "Jm", self.Jm, positive=True))
 
     def energy(self, lam1: Any, lam2: Any) -> Any:
         i1, _ = invariants(lam1, lam2)
@@ -186,6 +204,15 @@ class GentGent(_Simple):
     ``u/mu = -(xi1 Jm/2) ln(1 - (I1 - 3)/Jm) + xi2 ln(I2/3)`` with
     ``xi1 + 2 xi2/3 = 1``.  Lock-up at ``I1 - 3 = Jm``.
 
+    Parameters
+    ----------
+    xi1, xi2 : float
+        Coefficients over mu (default Gent, 1 and 0).
+    Jm : float
+        Limiting value of ``I1 - 3`` (> 0; default 138.8).
+    strict : bool
+        Keyword only: check the consistency condition (default True).
+
     Examples
     --------
     >>> import membrane as m
@@ -198,9 +225,9 @@ class GentGent(_Simple):
     Jm: float = 138.8
 
     def _validate(self) -> None:
-        _check_real("GentGent", "xi1", self.xi1)
-        _check_real("GentGent", "xi2", self.xi2)
-        _check_real("GentGent", "Jm", self.Jm, positive=True)
+        for name in ("xi1", "xi2", "Jm"):
+            object.__setattr__(self, name, real("GentGent", name, getattr(self, name),
+                                                positive=name == "Jm"))
 
     def energy(self, lam1: Any, lam2: Any) -> Any:
         i1, i2 = invariants(lam1, lam2)

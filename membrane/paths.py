@@ -21,6 +21,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from ._checks import integer, real
 from .actuator import CircularMembrane
 from .continuation import continuation
 from .equilibria import DEFAULT_STRETCH_MAX, Fold, _check_membrane, folds
@@ -45,6 +46,14 @@ class EquilibriumPath:
         Folds located on the path, in path order.
     chi : float
         Load of the membrane.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+    >>> path = m.trace(mem)
+    >>> [round(p, 3) for p in path.band], bool(path.stable[0])
+    ([0.224, 0.369], True)
     """
 
     phi: np.ndarray
@@ -63,7 +72,24 @@ class EquilibriumPath:
         return (min(sb), max(st))
 
     def plot(self, ax: Any = None) -> Any:
-        """Stable solid, unstable dashed, three-equilibria band shaded (Fig. 5.4a)."""
+        """Stable solid, unstable dashed, three-equilibria band shaded (Fig. 5.4a).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw in (a new figure if None).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> ax = m.trace(m.CircularMembrane(m.Gent(), chi=1.0)).plot()
+        >>> ax.get_xlabel()
+        'voltage $\\\\phi$ (-)'
+        """
         from .plotting import equilibrium_path_plot
 
         return equilibrium_path_plot(self, ax=ax)
@@ -71,7 +97,23 @@ class EquilibriumPath:
 
 @dataclass(frozen=True)
 class Cusp:
-    """Cusp of the fold curve: the load above which the membrane does not snap."""
+    """Cusp of the fold curve: the load above which the membrane does not snap.
+
+    Parameters
+    ----------
+    chi : float
+        Load at the cusp.
+    phi, stretch : float
+        Voltage and stretch where the snap-through and snap-back folds meet.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+    >>> cusp = m.fold_curve(mem, (0.5, 5.0)).cusp
+    >>> bool(cusp.chi > 0.5 and cusp.phi > 0)
+    True
+    """
 
     chi: float
     phi: float
@@ -90,6 +132,14 @@ class FoldCurve:
         ``"snap-through"`` or ``"snap-back"`` at each point.
     cusp : Cusp or None
         Where the two branches meet (None if not in ``chi_range``).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+    >>> curve = m.fold_curve(mem, (0.5, 5.0))
+    >>> sorted(str(k) for k in set(curve.kind))
+    ['snap-back', 'snap-through']
     """
 
     chi: np.ndarray
@@ -99,7 +149,24 @@ class FoldCurve:
     cusp: Cusp | None
 
     def plot(self, ax: Any = None) -> Any:
-        """Fold voltages versus load, with the cusp marked."""
+        """Fold voltages versus load, with the cusp marked.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw in (a new figure if None).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> ax = m.fold_curve(m.CircularMembrane(m.Gent(), chi=1.0), (0.5, 4.0)).plot()
+        >>> ax.get_xlabel()
+        'load $\\\\chi$ (-)'
+        """
         from .plotting import fold_curve_plot
 
         return fold_curve_plot(self, ax=ax)
@@ -115,9 +182,7 @@ def _stretch_stop(membrane: CircularMembrane, stretch_max: float | None) -> floa
     lock = membrane.max_stretch
     top = lock - 1e-3 * (lock - 1) if math.isfinite(lock) else TRACE_STRETCH_MAX
     if stretch_max is not None:
-        if not (math.isfinite(stretch_max) and stretch_max > 1):
-            raise ValueError(f"trace: stretch_max must be finite and > 1, got {stretch_max!r}")
-        top = min(top, float(stretch_max))
+        top = min(top, real("trace", "stretch_max", stretch_max, above=1.0))
     return top
 
 
@@ -158,11 +223,14 @@ def trace(
     """
     membrane = _check_membrane(membrane)
     top = _stretch_stop(membrane, stretch_max)
+    step = real("trace", "step", step, positive=True)
+    step_max = real("trace", "step_max", step_max, positive=True)
+    max_steps = integer("trace", "max_steps", max_steps, minimum=1)
     if phi_max is None:
         exact = folds(membrane)
         phi_max = 1.5 * max(f.phi for f in exact) if exact else 1.0
-    elif not (math.isfinite(phi_max) and phi_max > 0):
-        raise ValueError(f"trace: phi_max must be finite and positive, got {phi_max!r}")
+    else:
+        phi_max = real("trace", "phi_max", phi_max, positive=True)
     F = _residual(membrane)
     res = membrane.residual
     result = continuation(
@@ -218,6 +286,10 @@ def fold_curve(
     True
     """
     membrane = _check_membrane(membrane)
+    step = real("fold_curve", "step", step, positive=True)
+    step_max = real("fold_curve", "step_max", step_max, positive=True)
+    if stretch_max is not None:
+        stretch_max = real("fold_curve", "stretch_max", stretch_max, above=1.0)
     try:
         c0, c1 = (float(c) for c in chi_range)
     except (TypeError, ValueError) as exc:
