@@ -80,7 +80,8 @@ def natural_frequency(membrane: CircularMembrane, equilibrium: Equilibrium) -> f
     """Undamped natural frequency ``sqrt(k/m)`` (rad per unit tau) at a stable equilibrium.
 
     ``k = 2 d2u/dlam2 - 12 phi^2 lam^2`` is the linearised stiffness; 0 at a
-    fold, NaN on the unstable branch.
+    fold.  On the unstable branch (``k < 0``) there is no natural frequency and a
+    ``ValueError`` gives the growth rate ``sqrt(-k/m)`` instead.
 
     Parameters
     ----------
@@ -106,7 +107,13 @@ def natural_frequency(membrane: CircularMembrane, equilibrium: Equilibrium) -> f
     lam = equilibrium.stretch
     k = float(membrane.stiffness(lam, equilibrium.phi))
     mass = 1 + (2 / 3) * membrane.eta**2 * lam**-6
-    return math.sqrt(k / mass) if k >= 0 else math.nan
+    if k < 0:
+        raise ValueError(
+            f"natural_frequency: the equilibrium at stretch {lam:.6g} is unstable "
+            f"(stiffness {k:.3g} < 0): no natural frequency; its growth rate is "
+            f"{math.sqrt(-k / mass):.6g}"
+        )
+    return math.sqrt(k / mass)
 
 
 class _Update:

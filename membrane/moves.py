@@ -8,9 +8,10 @@
 
 from __future__ import annotations
 
-import casadi as ca
 import numpy as np
 
+from .equilibria import Equilibrium
+from .lti import natural_frequency
 from .simulate import simulate
 
 __all__ = ["equilibrium_voltage", "naive_step", "oscillation_amplitude"]
@@ -67,20 +68,11 @@ def equilibrium_voltage(membrane, stretch: float) -> float:
 
 
 def _omega(membrane, stretch: float, phi: float | None = None) -> float:
-    """Undamped natural frequency about a rest state, from the Jacobian of the casadi ODE."""
+    """Undamped natural frequency about a rest state (raises on the unstable branch)."""
     if phi is None:
         phi = equilibrium_voltage(membrane, stretch)
-    x = ca.SX.sym("x", 2)
-    p = ca.SX.sym("p")
-    A = ca.Function("A", [x, p], [ca.jacobian(membrane.ode(x, p), x)])
-    a = np.asarray(A([stretch, 0.0], phi), dtype=float)
-    stiffness = -a[1, 0]
-    if stiffness <= 0.0:
-        raise ValueError(
-            f"the equilibrium at stretch {stretch:.6g} is unstable (stiffness {stiffness:.3g}); "
-            "it has no natural frequency"
-        )
-    return float(np.sqrt(stiffness))
+    stable = float(membrane.stiffness(stretch, phi)) > 0
+    return natural_frequency(membrane, Equilibrium(float(phi), float(stretch), stable))
 
 
 def _as_rest_state(membrane, point, name: str) -> tuple[float, float]:

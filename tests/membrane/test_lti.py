@@ -72,3 +72,11 @@ def test_bad_linearize():
         m.linearize(MEM, m.Equilibrium(0.3, 2.0, True))
     with pytest.raises(TypeError, match="Equilibrium"):
         m.linearize(MEM, 2.0)
+
+
+def test_natural_frequency_raises_on_the_unstable_branch():
+    # never a silent NaN: the middle branch has a growth rate, not a frequency
+    middle = m.equilibria(MEM, 0.3)[1]
+    assert not middle.stable
+    with pytest.raises(ValueError, match="unstable .* growth rate"):
+        m.natural_frequency(MEM, middle)
