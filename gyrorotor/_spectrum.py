@@ -95,6 +95,7 @@ class Spectrum:
     eigenvalues: np.ndarray
     vectors: np.ndarray
     status: Status
+    krein: np.ndarray
 
 
 def solve(model: Discretisation, speed: float) -> Spectrum:
@@ -102,13 +103,13 @@ def solve(model: Discretisation, speed: float) -> Spectrum:
     lam, vec = model.eig(speed)
     idx = half(lam)
     q = vec[: model.ndof, idx]
-    norm = np.sqrt(np.real(np.einsum("ij,ik,kj->j", q.conj(), model.M, q)))
+    norm = np.sqrt(np.real(np.sum(q.conj() * (model.M @ q), axis=0)))
     q = q / norm
     # fix the phase (largest component real positive) for reproducibility
     big = np.argmax(np.abs(q), axis=0)
     phase = q[big, np.arange(q.shape[1])]
     q = q * (np.abs(phase) / phase)
-    return Spectrum(float(speed), lam[idx], q, status(lam))
+    return Spectrum(float(speed), lam[idx], q, status(lam), krein(model, speed, lam[idx], q))
 
 
 def _macs(model: Discretisation, qa: np.ndarray, qb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -190,7 +191,7 @@ def link(
     return out, confident
 
 
-def krein(model: Discretisation, spectrum: Spectrum) -> np.ndarray:
+def krein(model: Discretisation, speed: float, lam: np.ndarray, q: np.ndarray) -> np.ndarray:
     """Krein signature (+1, -1) of each stable branch, 0 for unstable ones.
 
     The sign of ``q^H (2 omega M - j W G) q`` for ``lambda = j omega``: the
@@ -198,14 +199,11 @@ def krein(model: Discretisation, spectrum: Spectrum) -> np.ndarray:
     along its eigenvector.  All branches are +1 at ``W = 0``; branches of
     opposite signature can coalesce into flutter, equal ones only veer.
     """
-    lam = spectrum.eigenvalues
-    q = spectrum.vectors
     tol = _tolerance(lam)
     w = lam.imag
-    form = np.real(
-        2 * w * np.einsum("ij,ik,kj->j", q.conj(), model.M, q)
-        - 1j * spectrum.speed * np.einsum("ij,ik,kj->j", q.conj(), model.G, q)
-    )
+    mq = np.sum(q.conj() * (model.M @ q), axis=0)
+    gq = np.sum(q.conj() * (model.G @ q), axis=0)
+    form = np.real(2 * w * mq - 1j * speed * gq)
     sign = np.sign(form).astype(int)
     stable = (np.abs(lam.real) <= tol) & (w > tol)
     return np.where(stable, sign, 0)

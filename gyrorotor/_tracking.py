@@ -1,0 +1,96 @@
+"""Branch tracking across a speed grid (private engine of :func:`gyrorotor.sweep.sweep`).
+
+Spectra at the grid speeds are computed first (in parallel when an executor
+is given); neighbouring spectra are then linked by :func:`gyrorotor._spectrum.link`.
+An ambiguous link is resolved by linking through the midpoint speed,
+recursively, to ``MAX_DEPTH`` halvings (fewer where a branch is unstable: at a
+coalescence the two eigenvectors become parallel and no step is small enough).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from concurrent.futures import Executor
+
+import numpy as np
+
+from ._spectrum import Spectrum, link, solve
+from .discretisation import Discretisation
+
+__all__ = ["MAX_DEPTH", "grid_spectra", "track"]
+
+MAX_DEPTH = 6
+_UNSTABLE_DEPTH = 2
+
+
+def _solve_chunk(model: Discretisation, speeds: Sequence[float]) -> list[Spectrum]:
+    return [solve(model, float(w)) for w in speeds]
+
+
+def grid_spectra(
+    model: Discretisation,
+    speeds: np.ndarray,
+    executor: Executor | None,
+    tick: Callable[[int], None],
+    chunk: int = 16,
+) -> list[Spectrum]:
+    """Spectra (with vectors) at every speed, in order."""
+    chunks = [speeds[i : i + chunk] for i in range(0, speeds.size, chunk)]
+    out: list[Spectrum] = []
+    if executor is None:
+        for c in chunks:
+            out += _solve_chunk(model, c)
+            tick(len(c))
+        return out
+    futures = [executor.submit(_solve_chunk, model, c) for c in chunks]
+    for c, f in zip(chunks, futures, strict=True):
+        out += f.result()
+        tick(len(c))
+    return out
+
+
+def _link_refined(
+    model: Discretisation,
+    a: Spectrum,
+    b: Spectrum,
+    rows: np.ndarray,
+    previous: tuple[float, np.ndarray] | None,
+    depth: int,
+    counter: list[int],
+) -> tuple[np.ndarray, tuple[float, np.ndarray]]:
+    """Columns of ``b`` continuing ``rows`` of ``a``; also the new predictor point."""
+    prev_lam, ratio = None, 1.0
+    if previous is not None and a.speed != previous[0]:
+        prev_lam = previous[1]
+        ratio = (b.speed - a.speed) / (a.speed - previous[0])
+    cols, confident = link(model, a, b, rows, prev_lam, ratio)
+    limit = MAX_DEPTH if (a.status.stable and b.status.stable) else _UNSTABLE_DEPTH
+    if confident or depth >= limit:
+        return cols, (a.speed, a.eigenvalues[rows])
+    mid = solve(model, 0.5 * (a.speed + b.speed))
+    counter[0] += 1
+    mid_cols, pred = _link_refined(model, a, mid, rows, previous, depth + 1, counter)
+    return _link_refined(model, mid, b, mid_cols, pred, depth + 1, counter)
+
+
+def track(
+    model: Discretisation, spectra: list[Spectrum], count: int
+) -> tuple[np.ndarray, int]:
+    """Column indices ``(len(spectra), count)`` of the ``count`` lowest branches.
+
+    The branches are those of lowest ``|lambda|`` at the first speed, ordered
+    there by frequency.  Also returns the number of extra eigen-solves.
+    """
+    first = spectra[0].eigenvalues
+    rows = np.argsort(np.abs(first), kind="stable")[:count]
+    rows = rows[np.lexsort((-first[rows].real, first[rows].imag))]
+    out = np.empty((len(spectra), count), dtype=int)
+    out[0] = rows
+    counter = [0]
+    previous = None
+    for k in range(1, len(spectra)):
+        rows, previous = _link_refined(
+            model, spectra[k - 1], spectra[k], rows, previous, 0, counter
+        )
+        out[k] = rows
+    return out, counter[0]

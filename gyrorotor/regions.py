@@ -1,0 +1,192 @@
+"""Stability regions along a speed axis, with boundaries refined to 1e-6 (Sec. 2.3.4).
+
+The state at a speed W is the pair (number of diverging branches, number of
+fluttering branches) of :func:`gyrorotor._spectrum.status`.  It is piecewise
+constant in W; this module finds its pieces from a grid of speeds:
+
+- Divergence boundaries are critical speeds (:func:`gyrorotor.modes.critical_speeds`,
+  exact to round-off).  Each critical speed inside a grid cell is a breakpoint;
+  the state is evaluated ``DELTA`` either side of it.
+- Every other change of state (flutter onset and end, a direct transition
+  between divergence and flutter) is a coalescence of two eigenvalues, located
+  by bisection to ``TOL``.
+- A flutter bubble that lies entirely between two stable grid points leaves
+  both end states equal.  Two branches of opposite Krein signature must then
+  have passed each other, so the sequence of signatures in frequency order
+  differs between the ends.  Such cells are bisected (eigenvectors needed)
+  until a speed inside the bubble is found or the cell is narrower than
+  ``BUBBLE_TOL``.
+
+The functions here are pure and picklable, so cells can be refined in
+parallel by any ``concurrent.futures.Executor``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._spectrum import Status, eigenvalues, solve, status
+from .discretisation import Discretisation
+
+__all__ = [
+    "BUBBLE_TOL",
+    "DELTA",
+    "TOL",
+    "Cell",
+    "Region",
+    "Transition",
+    "intervals",
+    "krein_sequence",
+    "pieces",
+    "refine_cell",
+]
+
+TOL = 1e-7  # bisection width of a coalescence (boundary error <= TOL / 2)
+DELTA = 1e-8  # offset from a critical speed at which the state is evaluated
+BUBBLE_TOL = 1e-3  # narrowest cell searched for a hidden flutter bubble
+
+
+@dataclass(frozen=True)
+class Transition:
+    """A change of stability state at ``speed`` (``before`` -> ``after``)."""
+
+    speed: float
+    before: Status
+    after: Status
+    critical: bool  # True at a critical speed (exact), False at a coalescence (bisected)
+
+
+@dataclass(frozen=True)
+class Region:
+    """A speed interval of constant stability state."""
+
+    start: float
+    end: float
+    divergence: int
+    flutter: int
+
+    @property
+    def stable(self) -> bool:
+        """True when no branch diverges or flutters."""
+        return self.divergence == 0 and self.flutter == 0
+
+
+@dataclass(frozen=True)
+class Cell:
+    """A grid cell to refine: end speeds, their states, signatures and critical speeds."""
+
+    start: float
+    end: float
+    before: Status
+    after: Status
+    critical: tuple[float, ...]
+    suspect: bool  # Krein signature sequences differ between the (stable) ends
+    fmax: float  # highest frequency whose signature is compared
+
+
+def krein_sequence(model: Discretisation, spectrum, fmax: float) -> tuple[int, ...]:
+    """Krein signatures of the stable branches below ``fmax``, in frequency order."""
+    k = spectrum.krein
+    w = spectrum.eigenvalues.imag
+    keep = (k != 0) & (w <= fmax)
+    return tuple(int(v) for v in k[keep][np.argsort(w[keep], kind="stable")])
+
+
+def _state(model: Discretisation, speed: float, counter: list[int]) -> Status:
+    counter[0] += 1
+    return status(eigenvalues(model, speed))
+
+
+def _bisect(model, x, y, sx, sy, counter) -> list[Transition]:
+    if y - x <= TOL:
+        return [Transition(0.5 * (x + y), sx, sy, False)]
+    m = 0.5 * (x + y)
+    sm = _state(model, m, counter)
+    out = []
+    if sm != sx:
+        out += _bisect(model, x, m, sx, sm, counter)
+    if sm != sy:
+        out += _bisect(model, m, y, sm, sy, counter)
+    return out
+
+
+def _bubble(model, x, y, qx, qy, fmax, counter, depth=0) -> list[Transition]:
+    """Search a stable cell whose signature sequences ``qx``, ``qy`` differ."""
+    if y - x <= BUBBLE_TOL:
+        return []
+    m = 0.5 * (x + y)
+    counter[0] += 1
+    spec = solve(model, m)
+    if not spec.status.stable:
+        stable = Status(0, 0)
+        return _bisect(model, x, m, stable, spec.status, counter) + _bisect(
+            model, m, y, spec.status, stable, counter
+        )
+    qm = krein_sequence(model, spec, fmax)
+    out = []
+    if qm != qx:
+        out += _bubble(model, x, m, qx, qm, fmax, counter, depth + 1)
+    if qm != qy:
+        out += _bubble(model, m, y, qm, qy, fmax, counter, depth + 1)
+    return out
+
+
+def refine_cell(
+    model: Discretisation, cell: Cell, sequences: tuple[tuple[int, ...], tuple[int, ...]]
+) -> tuple[list[Transition], int]:
+    """All state changes inside ``cell`` and the number of eigen-solves used."""
+    counter = [0]
+    # breakpoints: the critical speeds, with the states just either side
+    points = [(cell.start, cell.before)]
+    crit_events = []
+    for c in cell.critical:
+        lo, hi = c - DELTA, c + DELTA
+        if lo <= points[-1][0] or hi >= cell.end:
+            continue  # too close to a neighbour: leave it to bisection
+        s_lo, s_hi = _state(model, lo, counter), _state(model, hi, counter)
+        points.append((lo, s_lo))
+        crit_events.append((c, s_lo, s_hi))
+        points.append((hi, s_hi))
+    points.append((cell.end, cell.after))
+    out: list[Transition] = []
+    for c, s_lo, s_hi in crit_events:
+        if s_lo != s_hi:
+            out.append(Transition(float(c), s_lo, s_hi, True))
+    for (x, sx), (y, sy) in zip(points[0::2], points[1::2], strict=True):
+        if sx != sy:
+            out += _bisect(model, x, y, sx, sy, counter)
+        elif cell.suspect and not cell.critical and sx.stable:
+            out += _bubble(model, x, y, sequences[0], sequences[1], cell.fmax, counter)
+    out.sort(key=lambda t: t.speed)
+    return out, counter[0]
+
+
+def pieces(
+    start: float, end: float, first: Status, transitions: list[Transition]
+) -> tuple[Region, ...]:
+    """Regions of constant state between ``start`` and ``end``."""
+    out = []
+    left, state = start, first
+    for t in sorted(transitions, key=lambda t: t.speed):
+        if t.after == state:
+            continue
+        if t.speed > left:
+            out.append(Region(left, t.speed, state.divergence, state.flutter))
+        left, state = t.speed, t.after
+    if end > left or not out:
+        out.append(Region(left, end, state.divergence, state.flutter))
+    return tuple(out)
+
+
+def intervals(regions: tuple[Region, ...], kind: str) -> tuple[tuple[float, float], ...]:
+    """Merged speed intervals where ``kind`` ("divergence" or "flutter") occurs."""
+    out: list[list[float]] = []
+    for r in regions:
+        if getattr(r, kind) > 0:
+            if out and out[-1][1] == r.start:
+                out[-1][1] = r.end
+            else:
+                out.append([r.start, r.end])
+    return tuple((float(a), float(b)) for a, b in out)

@@ -1,0 +1,390 @@
+"""Speed sweeps: tracked Campbell diagrams, stability regions and veering (Sec. 2.3).
+
+:func:`sweep` solves the eigenproblem of ``M q'' + W G q' + (K - W^2 C) q = 0``
+on a grid of spin speeds and returns a :class:`SpeedSweep`:
+
+- **Tracked branches.**  Eigenvalues are connected across speeds by
+  eigenvector continuity (an M-weighted MAC and an optimal assignment,
+  ``scipy.optimize.linear_sum_assignment``), with local step halving where
+  the assignment is ambiguous; see :mod:`gyrorotor._spectrum`.  A branch is
+  represented by its eigenvalue with ``Im >= 0`` (real and ``>= 0`` when it
+  diverges).  Labels ``"1F"``, ``"1B"``, ``"2F"``, ... give the pair number
+  (frequency rank at the first speed, two branches per pair) and the orbit
+  (F forward, B backward) at the lowest positive speed where the branch is
+  stable.  Symmetric systems keep their labels through every crossing; in
+  veering regions the labels follow the continuous loci.
+- **Frames.**  ``frequencies`` are rotating-frame, ``omega = Im(lambda)``.
+  ``inertial_frequencies`` are ``omega + W`` where the mode orbits forward
+  and ``|omega - W|`` where it orbits backward (Chapter 4), NaN where the
+  branch is unstable.  Forward branches meet ``omega_inertial = W`` at the
+  critical speeds.
+- **Stability.**  ``divergence`` and ``flutter`` are speed intervals with
+  boundaries accurate to 1e-6 (:mod:`gyrorotor.regions`): critical speeds
+  from :func:`gyrorotor.modes.critical_speeds` and bisected coalescences,
+  plus flutter bubbles between grid points found from Krein signatures.
+- **Veering.**  Closest approaches of two stable branches of equal Krein
+  signature whose orbit types exchange, refined to 1e-6 in speed.
+
+All quantities are nondimensional (Eq. 2.10); the plots convert to Hz and rpm
+when ``params.scales`` is set.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+from concurrent.futures import Executor
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from . import regions as rg
+from ._spectrum import Status
+from ._sweepdetail import branch_labels, orbit_index, unusual_cases, veering_regions
+from ._tracking import grid_spectra, track
+from .discretisation import Discretisation, Method, as_model, check_count
+from .modal import shear_energy_ratio
+from .modes import critical_speeds
+from .params import BeamTipBody
+
+__all__ = ["Frame", "SpeedSweep", "Unusual", "Veering", "check_speeds", "sweep"]
+
+Frame = Literal["rotating", "inertial"]
+
+
+@dataclass(frozen=True)
+class Veering:
+    """A veering region: closest approach of branches ``lower`` and ``upper``.
+
+    Attributes
+    ----------
+    speed : float
+        Speed of the minimum gap (to 1e-6).
+    gap : float
+        Minimum frequency gap ``omega_upper - omega_lower``.
+    lower, upper : str
+        Labels of the branches on the lower and the upper locus.
+    """
+
+    speed: float
+    gap: float
+    lower: str
+    upper: str
+
+
+@dataclass(frozen=True)
+class Unusual:
+    """An atypical instability (Sec. 2.3.4).
+
+    ``kind`` is "multiple-divergence" (several branches diverge on
+    ``[start, end]``), "divergence-to-flutter" or "flutter-to-divergence"
+    (a direct transition with no stable gap, at ``start == end``).
+    """
+
+    kind: Literal["multiple-divergence", "divergence-to-flutter", "flutter-to-divergence"]
+    start: float
+    end: float
+
+
+@dataclass(frozen=True, eq=False)
+class SpeedSweep:
+    """Tracked eigenvalue branches over spin speed; build with :func:`sweep`.
+
+    Arrays have one row per speed and one column per tracked branch.
+
+    Attributes
+    ----------
+    params : BeamTipBody
+        The parameters (``params.scales`` gives the SI conversion).
+    speeds : ndarray, shape (S,)
+        Grid of nondimensional spin speeds W.
+    eigenvalues : ndarray of complex, shape (S, B)
+        Branch eigenvalues (``Im >= 0``; real ``>= 0`` when diverging).
+    labels : tuple of str
+        ``"1F"``, ``"1B"``, ... per branch (see the module docstring).
+    chi : ndarray, shape (S, B)
+        Shear strain energy ratio, Eq. 2.25 (Fig. 2.5).
+    orbit : ndarray, shape (S, B)
+        Span-averaged orbit ratio in [-1, 1]: +1 circular forward, -1 circular
+        backward (:func:`gyrorotor.modal.orbit_ratio` weighted by amplitude).
+    krein : ndarray of int, shape (S, B)
+        Krein signature (+1, -1) of stable branches, 0 for unstable ones.
+    critical_speeds : ndarray
+        Critical speeds inside the grid range.
+    regions : tuple of gyrorotor.regions.Region
+        Pieces of constant stability state covering the grid range.
+    veering : tuple of Veering
+        Detected veering regions.
+    unusual : tuple of Unusual
+        Atypical instabilities.
+    method : str
+        Discretisation method.
+    solves : int
+        Number of eigenvalue solutions used (grid, tracking and refinement).
+    """
+
+    params: BeamTipBody
+    speeds: np.ndarray
+    eigenvalues: np.ndarray
+    labels: tuple[str, ...]
+    chi: np.ndarray
+    orbit: np.ndarray
+    krein: np.ndarray
+    critical_speeds: np.ndarray
+    regions: tuple[rg.Region, ...]
+    veering: tuple[Veering, ...]
+    unusual: tuple[Unusual, ...]
+    method: str
+    solves: int
+
+    @property
+    def frequencies(self) -> np.ndarray:
+        """Rotating-frame frequencies ``Im(lambda)``, shape (S, B)."""
+        return self.eigenvalues.imag
+
+    @property
+    def growth_rates(self) -> np.ndarray:
+        """Real parts ``Re(lambda)``; positive where a branch is unstable."""
+        return self.eigenvalues.real
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Boolean (S, B): the branch is on the imaginary axis."""
+        return self.krein != 0
+
+    @property
+    def inertial_frequencies(self) -> np.ndarray:
+        """Inertial-frame frequencies: ``omega + W`` (forward), ``|omega - W|`` (backward).
+
+        NaN where the branch is unstable (the orbit structure is lost).
+        """
+        w = self.frequencies
+        W = self.speeds[:, None]
+        out = np.where(self.orbit >= 0, w + W, np.abs(w - W))
+        return np.where(self.stable, out, np.nan)
+
+    def frequencies_in(self, frame: Frame = "rotating") -> np.ndarray:
+        """Frequencies in the ``"rotating"`` or ``"inertial"`` frame."""
+        if frame == "rotating":
+            return self.frequencies
+        if frame == "inertial":
+            return self.inertial_frequencies
+        raise ValueError(f"frame={frame!r} is unknown; valid frames: 'rotating', 'inertial'")
+
+    @property
+    def divergence(self) -> tuple[tuple[float, float], ...]:
+        """Speed intervals with at least one diverging branch."""
+        return rg.intervals(self.regions, "divergence")
+
+    @property
+    def flutter(self) -> tuple[tuple[float, float], ...]:
+        """Speed intervals with at least one fluttering branch."""
+        return rg.intervals(self.regions, "flutter")
+
+    def branch(self, label: str) -> int:
+        """Column index of the branch called ``label``."""
+        if label not in self.labels:
+            raise ValueError(f"branch {label!r} is unknown; labels: {self.labels}")
+        return self.labels.index(label)
+
+    def plot(self, frame: Frame = "rotating", ax=None):
+        """Campbell diagram (Fig. 2.2); see :func:`gyrorotor.plotting.campbell_plot`."""
+        from .plotting import campbell_plot
+
+        return campbell_plot(self, frame=frame, ax=ax)
+
+    def locus_plot(self, labels: Sequence[str] | None = None, ax=None):
+        """Eigenvalue loci in the complex plane (Fig. 2.12b); see
+        :func:`gyrorotor.plotting.locus_plot`."""
+        from .plotting import locus_plot
+
+        return locus_plot(self, labels=labels, ax=ax)
+
+    def chi_plot(self, labels: Sequence[str] | None = None, ax=None):
+        """Shear strain energy ratio versus speed (Fig. 2.5); see
+        :func:`gyrorotor.plotting.chi_plot`."""
+        from .plotting import chi_plot
+
+        return chi_plot(self, labels=labels, ax=ax)
+
+
+def check_speeds(speeds: object, name: str = "speeds") -> np.ndarray:
+    """Return ``speeds`` as a float array: 1-D, >= 2 finite, strictly increasing values."""
+    try:
+        arr = np.asarray(speeds, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"{name} must be a sequence of real numbers, got {speeds!r}") from exc
+    if arr.ndim != 1 or arr.size < 2:
+        raise ValueError(f"{name} must be 1-D with at least 2 values, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite, got {arr[~np.isfinite(arr)][:3]}")
+    if np.any(np.diff(arr) <= 0):
+        raise ValueError(f"{name} must be strictly increasing")
+    return arr
+
+
+class _Progress:
+    def __init__(self, total: int, progress: bool | None, desc: str) -> None:
+        show = sys.stderr.isatty() if progress is None else bool(progress)
+        self.bar = None
+        if show:
+            from tqdm.auto import tqdm
+
+            self.bar = tqdm(total=total, desc=desc, unit="speed", leave=False)
+
+    def __call__(self, k: int) -> None:
+        if self.bar is not None:
+            self.bar.update(k)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def sweep(
+    system: BeamTipBody | Discretisation,
+    speeds: Sequence[float] | np.ndarray,
+    n: int = 25,
+    method: Method = "galerkin",
+    elements: int = 60,
+    branches: int = 20,
+    executor: Executor | None = None,
+    progress: bool | None = None,
+) -> SpeedSweep:
+    """Track the eigenvalues over ``speeds`` and find the stability regions.
+
+    Parameters
+    ----------
+    system : BeamTipBody or Discretisation
+        Parameters (discretised with ``method``) or a ready model.
+    speeds : array_like
+        Nondimensional spin speeds, strictly increasing (>= 2 values).  The
+        stability boundaries do not depend on the grid (refined to 1e-6).
+    n : int
+        Galerkin basis functions per field (``method="galerkin"``).
+    method : {"galerkin", "fem"}
+        Discretisation used when ``system`` is a BeamTipBody.
+    elements : int
+        Finite elements (``method="fem"``).
+    branches : int
+        Number of tracked branches: the lowest ``branches`` at the first speed
+        (1 <= branches <= ndof).  Stability regions use all eigenvalues.
+    executor : concurrent.futures.Executor, optional
+        Solves the grid and refines the cells in parallel (a process pool, or
+        ``dask.distributed.Client.get_executor()``).  Serial when None; the
+        result is the same either way.
+    progress : bool, optional
+        tqdm progress bar; by default only when stderr is a terminal.
+
+    Returns
+    -------
+    SpeedSweep
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gyrorotor import ASYMMETRIC
+    >>> from gyrorotor.sweep import sweep
+    >>> s = sweep(ASYMMETRIC, np.arange(0.0, 3.01, 0.5), n=10, branches=4)
+    >>> s.labels
+    ('1F', '1B', '2F', '2B')
+    >>> [(round(a, 4), round(b, 4)) for a, b in s.divergence]  # Sec. 2.3.1
+    [(1.86, 2.2538)]
+    """
+    grid = check_speeds(speeds)
+    model = as_model(system, method=method, n=n, elements=elements)
+    count = check_count("branches", branches)
+    if count > model.ndof:
+        raise ValueError(f"branches={branches!r} is invalid: must be <= ndof = {model.ndof}")
+    if progress is not None and not isinstance(progress, bool):
+        raise TypeError(f"progress must be True, False or None, got {progress!r}")
+    if executor is not None and not isinstance(executor, Executor):
+        raise TypeError(
+            f"executor must be a concurrent.futures.Executor, got {type(executor).__name__}"
+        )
+    bar = _Progress(grid.size, progress, "sweep")
+    try:
+        spectra = grid_spectra(model, grid, executor, bar)
+    finally:
+        bar.close()
+    cols, extra = track(model, spectra, count)
+    S = grid.size
+    lam = np.empty((S, count), dtype=complex)
+    chi = np.empty((S, count))
+    orbit = np.empty((S, count))
+    krein = np.empty((S, count), dtype=int)
+    stations = np.linspace(0.0, 1.0, 41)
+    rows = (model.field_rows("u1", stations), model.field_rows("u2", stations))
+    for k, spec in enumerate(spectra):
+        q = spec.vectors[:, cols[k]]
+        lam[k] = spec.eigenvalues[cols[k]]
+        chi[k] = shear_energy_ratio(model, q)
+        orbit[k] = orbit_index(rows, q)
+        krein[k] = spec.krein[cols[k]]
+    crit = critical_speeds(model)
+    crit = crit[(crit > grid[0]) & (crit < grid[-1])]
+    found, refine_solves = _refine(model, grid, spectra, crit, lam, executor)
+    first = spectra[0].status
+    regions = rg.pieces(float(grid[0]), float(grid[-1]), first, found)
+    labels = branch_labels(grid, lam, orbit, krein != 0)
+    veer, veer_solves = veering_regions(model, grid, lam, orbit, krein, labels)
+    return SpeedSweep(
+        params=model.params,
+        speeds=grid,
+        eigenvalues=lam,
+        labels=labels,
+        chi=chi,
+        orbit=orbit,
+        krein=krein,
+        critical_speeds=crit,
+        regions=regions,
+        veering=tuple(Veering(*v) for v in veer),
+        unusual=tuple(Unusual(*u) for u in unusual_cases(regions, found)),
+        method=model.method,
+        solves=S + extra + refine_solves + veer_solves,
+    )
+
+
+def _refine(
+    model: Discretisation,
+    grid: np.ndarray,
+    spectra: list,
+    crit: np.ndarray,
+    lam: np.ndarray,
+    executor: Executor | None,
+) -> tuple[list[rg.Transition], int]:
+    """Refine every grid cell with a state change, a critical speed or a Krein suspicion."""
+    tasks = []
+    stable_all: list[Status] = [s.status for s in spectra]
+    for k in range(grid.size - 1):
+        a, b = grid[k], grid[k + 1]
+        inside = tuple(float(c) for c in crit if a < c < b)
+        sa, sb = stable_all[k], stable_all[k + 1]
+        seqs: tuple[tuple[int, ...], tuple[int, ...]] = ((), ())
+        suspect = False
+        fmax = 0.0
+        if sa == sb and sa.stable and not inside:
+            fmax = _cut(spectra[k], spectra[k + 1], lam[k], lam[k + 1])
+            seqs = (
+                rg.krein_sequence(model, spectra[k], fmax),
+                rg.krein_sequence(model, spectra[k + 1], fmax),
+            )
+            suspect = seqs[0] != seqs[1]
+        if sa != sb or inside or suspect:
+            tasks.append((rg.Cell(float(a), float(b), sa, sb, inside, suspect, fmax), seqs))
+    if executor is None:
+        results = [rg.refine_cell(model, cell, seqs) for cell, seqs in tasks]
+    else:
+        futures = [executor.submit(rg.refine_cell, model, cell, seqs) for cell, seqs in tasks]
+        results = [f.result() for f in futures]
+    found = [t for trans, _ in results for t in trans]
+    return found, sum(c for _, c in results)
+
+
+def _cut(sa, sb, lam_a: np.ndarray, lam_b: np.ndarray) -> float:
+    """A frequency between the tracked branches and the next higher ones at both ends."""
+    top = max(np.max(np.abs(lam_a)), np.max(np.abs(lam_b)))
+    rest = np.concatenate([np.abs(sa.eigenvalues), np.abs(sb.eigenvalues)])
+    above = rest[rest > top * (1 + 1e-9)]
+    return float(0.5 * (top + above.min())) if above.size else float(top * 1.001)
