@@ -76,8 +76,9 @@ def veering_regions(
 
     A grid local minimum of the gap between two branches that are adjacent
     in frequency counts when the branches keep their order, have equal Krein
-    signature, and their orbit indices swap sign between the points where
-    the gap has doubled (at most ``window`` grid steps away).  The minimum
+    signature, the gap doubles within ``window`` grid steps on both sides,
+    and there the orbit indices are clear (``|index| > 0.5``) and opposite,
+    with the signs exchanged between the two sides.  The minimum
     is then refined by a bounded scalar search on the sorted spectrum.
     Returns ``(speed, gap, lower label, upper label)`` and the solve count.
     """
@@ -102,9 +103,12 @@ def veering_regions(
             right = k
             while right < S - 1 and right - k < window and w[right, hi] - w[right, lo] < 2 * d[1]:
                 right += 1
+            if w[left, hi] - w[left, lo] < 2 * d[1] or w[right, hi] - w[right, lo] < 2 * d[1]:
+                continue  # no clear closest approach within the window
             ol, orr = orbit[[left, right]][:, [lo, hi]]
+            clear = np.all(np.abs(ol) > 0.5) and np.all(np.abs(orr) > 0.5)
             exchanged = ol[0] * ol[1] < 0 and orr[0] * ol[0] < 0 and orr[1] * ol[1] < 0
-            if not exchanged:
+            if not (clear and exchanged):
                 continue
             # tracked branches are the lowest, so this is the rank in the full spectrum
             rank = int(np.sum(w[k] < w[k, lo]))

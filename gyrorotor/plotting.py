@@ -13,8 +13,10 @@ import numpy as np
 
 if TYPE_CHECKING:
     from .modes import Modes
+    from .stability import StabilityMap
+    from .sweep import SpeedSweep
 
-__all__ = ["modes_plot"]
+__all__ = ["campbell_plot", "chi_plot", "locus_plot", "modes_plot", "stability_map_plot"]
 
 _ROWS = (
     (("u1", "u2"), "displacement $u/L$ (-)"),
@@ -109,4 +111,270 @@ def modes_plot(
             if i == 2:
                 a.set_xlabel("$x_3 = X_3/L$ (-)")
             a.legend(fontsize="x-small", ncol=2)
+    return ax
+
+
+# --- speed sweeps (issue 7) ---------------------------------------------------------------
+_STATE_COLOURS = {"stable": "tab:blue", "divergence": "tab:green", "flutter": "tab:red"}
+
+
+def _units(params) -> tuple[float, float, str, str, str]:
+    """(speed factor, frequency factor, speed label, frequency label, rate label)."""
+    scales = getattr(params, "scales", None)
+    if scales is None:
+        return (
+            1.0, 1.0, "spin speed $\\hat\\Omega$ (-)", "frequency $\\omega$ (-)",
+            "Re($\\lambda$) (-)",
+        )
+    w = scales.frequency
+    return w * 60 / (2 * np.pi), w / (2 * np.pi), "spin speed (rpm)", "frequency (Hz)", (
+        "growth rate Re($\\lambda$) (1/s)"
+    )
+
+
+def _states(result: SpeedSweep) -> np.ndarray:
+    lam = result.eigenvalues
+    tol = 1e-10 * max(1.0, float(np.nanmax(np.abs(lam))))
+    out = np.full(lam.shape, "stable", dtype=object)
+    unstable = ~result.stable
+    out[unstable & (np.abs(lam.imag) <= tol)] = "divergence"
+    out[unstable & (np.abs(lam.imag) > tol)] = "flutter"
+    return out
+
+
+def _axes_pair(ax):
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(
+            2, 1, figsize=(7, 7), sharex=True, height_ratios=(3, 1), layout="constrained"
+        )
+    ax = np.asarray(ax, dtype=object).ravel()
+    if ax.size != 2:
+        raise ValueError(f"ax must hold 2 Axes (frequency, real part), got {ax.size}")
+    return ax
+
+
+def campbell_plot(result: SpeedSweep, frame: str = "rotating", ax=None) -> np.ndarray:
+    """Campbell diagram as in Fig. 2.2: frequencies (top) and real parts (bottom).
+
+    Branches are blue where stable, green where they diverge and red where
+    they flutter; arrows mark the critical speeds.  In the inertial frame the
+    line ``omega = W`` is dashed; forward branches meet it at the critical
+    speeds.  Hz and rpm when ``result.params.scales`` is set.
+
+    Parameters
+    ----------
+    result : SpeedSweep
+        Result of :func:`gyrorotor.sweep.sweep`.
+    frame : {"rotating", "inertial"}
+        Frame of the frequencies.
+    ax : array of 2 Axes, optional
+        Frequency and real-part Axes; a new figure when omitted.
+
+    Returns
+    -------
+    ndarray of Axes, shape (2,)
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from gyrorotor import SYMMETRIC
+    >>> from gyrorotor.sweep import sweep
+    >>> campbell_plot(sweep(SYMMETRIC, [0.0, 1.0, 2.0], n=6, branches=4)).shape
+    (2,)
+    """
+    freq = result.frequencies_in(frame)
+    ax = _axes_pair(ax)
+    sx, sf, xlabel, flabel, rlabel = _units(result.params)
+    rate = sf * 2 * np.pi  # 1/s per nondimensional rate
+    W = result.speeds * sx
+    states = _states(result)
+    for state, colour in _STATE_COLOURS.items():
+        mask = states == state
+        # extend each segment by one point so that colours join up
+        grow = mask | np.vstack([mask[1:], mask[-1:]]) if state != "stable" else mask
+        f = np.where(grow, freq, np.nan) * sf
+        r = np.where(grow, result.growth_rates, np.nan) * rate
+        ax[0].plot(W, f, color=colour, lw=1.2 if state == "stable" else 2.0)
+        ax[1].plot(W, r, color=colour, lw=1.2 if state == "stable" else 2.0)
+        ax[0].plot([], [], color=colour, label=state)
+    top = float(np.nanmax(freq * sf)) if np.isfinite(freq).any() else 1.0
+    for c in result.critical_speeds:
+        y = c * sf if frame == "inertial" else 0.0
+        ax[0].annotate(
+            "", xy=(c * sx, y), xytext=(c * sx, y + 0.08 * top),
+            arrowprops={"arrowstyle": "->", "color": "k"},
+        )
+    if frame == "inertial":
+        ax[0].plot(W, result.speeds * sf, "k--", lw=0.8, label="$\\omega = \\Omega$")
+    for a, b in result.divergence:
+        ax[1].axvspan(a * sx, b * sx, color="tab:green", alpha=0.15, lw=0)
+    for a, b in result.flutter:
+        ax[1].axvspan(a * sx, b * sx, color="tab:red", alpha=0.15, lw=0)
+    ax[0].set_ylabel(f"{flabel}, {frame} frame")
+    ax[0].set_ylim(bottom=0)
+    ax[0].legend(fontsize="small", loc="upper left")
+    ax[1].set_ylabel(rlabel)
+    ax[1].set_xlabel(xlabel)
+    for a in ax:
+        a.grid(True, alpha=0.3)
+    return ax
+
+
+def _pick(result: SpeedSweep, labels) -> list[int]:
+    if labels is None:
+        return list(range(len(result.labels)))
+    return [result.branch(lab) for lab in labels]
+
+
+def locus_plot(result: SpeedSweep, labels=None, ax=None):
+    """Eigenvalue loci in the complex plane as in Fig. 2.12(b, d, f).
+
+    Circles mark the first speed, crosses the last; arrows point towards
+    increasing speed.  Colours as in :func:`campbell_plot`.
+
+    Parameters
+    ----------
+    result : SpeedSweep
+        Result of :func:`gyrorotor.sweep.sweep`.
+    labels : sequence of str, optional
+        Branches to draw (default: all tracked).
+    ax : Axes, optional
+        Axes to draw on.
+
+    Returns
+    -------
+    Axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from gyrorotor import ASYMMETRIC
+    >>> from gyrorotor.sweep import sweep
+    >>> s = sweep(ASYMMETRIC, [1.5, 2.0, 2.5], n=6, branches=2)
+    >>> locus_plot(s, labels=["1F"]).get_xlabel().startswith("Re")
+    True
+    """
+    import matplotlib.pyplot as plt
+
+    cols = _pick(result, labels)
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6, 5), layout="constrained")
+    _, sf, _, _, _ = _units(result.params)
+    scale = sf * 2 * np.pi if result.params.scales is not None else 1.0
+    unit = "(1/s)" if result.params.scales is not None else "(-)"
+    states = _states(result)
+    lam = result.eigenvalues * scale
+    for j in cols:
+        z = lam[:, j]
+        for k in range(z.size - 1):
+            ax.plot(z.real[k : k + 2], z.imag[k : k + 2], color=_STATE_COLOURS[states[k + 1, j]])
+        ax.plot(z.real[0], z.imag[0], "o", mfc="none", color=_STATE_COLOURS[states[0, j]])
+        ax.plot(z.real[-1], z.imag[-1], "x", color=_STATE_COLOURS[states[-1, j]])
+        k = z.size // 2
+        if z.size > 2 and z[k + 1] != z[k]:
+            ax.annotate(
+                "", xy=(z.real[k + 1], z.imag[k + 1]), xytext=(z.real[k], z.imag[k]),
+                arrowprops={"arrowstyle": "-|>", "color": "k"},
+            )
+        ax.annotate(result.labels[j], (z.real[0], z.imag[0]), fontsize="small")
+    ax.set_xlabel(f"Re($\\lambda$) {unit}")
+    ax.set_ylabel(f"Im($\\lambda$) {unit}")
+    ax.grid(True, alpha=0.3)
+    return ax
+
+
+def chi_plot(result: SpeedSweep, labels=None, ax=None):
+    """Shear strain energy ratio chi (Eq. 2.25) versus speed, as in Fig. 2.5.
+
+    Parameters
+    ----------
+    result : SpeedSweep
+        Result of :func:`gyrorotor.sweep.sweep`.
+    labels : sequence of str, optional
+        Branches to draw (default: all tracked).
+    ax : Axes, optional
+        Axes to draw on.
+
+    Returns
+    -------
+    Axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from gyrorotor import SYMMETRIC
+    >>> from gyrorotor.sweep import sweep
+    >>> chi_plot(sweep(SYMMETRIC, [0.0, 1.0], n=6, branches=2)).get_ylabel()[:12]
+    'shear strain'
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
+    sx, _, xlabel, _, _ = _units(result.params)
+    for j in _pick(result, labels):
+        ax.plot(result.speeds * sx, result.chi[:, j], label=result.labels[j])
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel("shear strain energy ratio $\\chi$ (-)")
+    ax.set_ylim(0, 1)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="x-small", ncol=4)
+    return ax
+
+
+def stability_map_plot(result: StabilityMap, ax=None):
+    """Critical speeds (black lines) and instability markers versus a parameter (Fig. 2.10).
+
+    Red circles mark divergence, blue dots flutter, at the seed speeds and
+    the interval boundaries.
+
+    Parameters
+    ----------
+    result : StabilityMap
+        Result of :func:`gyrorotor.stability.stability_map`.
+    ax : Axes, optional
+        Axes to draw on.
+
+    Returns
+    -------
+    Axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from gyrorotor import ASYMMETRIC
+    >>> from gyrorotor.stability import stability_map
+    >>> m = stability_map(ASYMMETRIC, "alpha", [1.2, 1.5], [0.0, 2.0, 3.0], n=6)
+    >>> stability_map_plot(m).get_xlabel()
+    'alpha'
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6, 5), layout="constrained")
+    sx, _, ylabel, _, _ = _units(result.params)
+    x = result.values
+    crit = result.critical_speeds
+    for k in range(crit.shape[1]):
+        ax.plot(x, crit[:, k] * sx, "k-", lw=1)
+    for kind, style in (("divergence", dict(marker="o", mfc="none", color="tab:red", ms=4)),
+                        ("flutter", dict(marker=".", color="tab:blue", ms=4))):
+        xs, ys = [], []
+        for v, res in zip(x, result.results, strict=True):
+            for a, b in getattr(res, kind):
+                inside = result.speeds[(result.speeds >= a) & (result.speeds <= b)]
+                pts = np.union1d(inside, [a, b])
+                xs += [v] * pts.size
+                ys += list(pts * sx)
+        ax.plot(xs, ys, ls="none", label=kind, **style)
+    ax.set_xlabel(result.parameter)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
     return ax

@@ -23,11 +23,13 @@ parallel by any ``concurrent.futures.Executor``.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from concurrent.futures import Executor
 from dataclasses import dataclass
 
 import numpy as np
 
-from ._spectrum import Status, eigenvalues, solve, status
+from ._spectrum import Spectrum, Status, eigenvalues, solve, status
 from .discretisation import Discretisation
 
 __all__ = [
@@ -37,6 +39,7 @@ __all__ = [
     "Cell",
     "Region",
     "Transition",
+    "find_transitions",
     "intervals",
     "krein_sequence",
     "pieces",
@@ -190,3 +193,52 @@ def intervals(regions: tuple[Region, ...], kind: str) -> tuple[tuple[float, floa
             else:
                 out.append([r.start, r.end])
     return tuple((float(a), float(b)) for a, b in out)
+
+
+def _cut(sa: Spectrum, sb: Spectrum, count: int) -> float:
+    """A frequency between the ``count`` lowest branches and the next ones at both ends."""
+    a, b = np.sort(np.abs(sa.eigenvalues)), np.sort(np.abs(sb.eigenvalues))
+    if count >= a.size:
+        return float(max(a[-1], b[-1]) * 1.001)
+    top, above = max(a[count - 1], b[count - 1]), min(a[count], b[count])
+    return float(0.5 * (top + above)) if above > top else float(top * (1 + 1e-9))
+
+
+def find_transitions(
+    model: Discretisation,
+    grid: np.ndarray,
+    spectra: Sequence[Spectrum],
+    critical: np.ndarray,
+    count: int,
+    executor: Executor | None = None,
+) -> tuple[list[Transition], int]:
+    """State changes between the grid speeds, refined cell by cell.
+
+    A cell is refined when its end states differ, when it contains a critical
+    speed, or when both ends are stable and the Krein signature sequences of
+    the ``count`` lowest branches differ.  Returns the transitions and the
+    number of eigen-solves.
+    """
+    tasks = []
+    for k in range(grid.size - 1):
+        a, b = float(grid[k]), float(grid[k + 1])
+        inside = tuple(float(c) for c in critical if a < c < b)
+        sa, sb = spectra[k].status, spectra[k + 1].status
+        seqs: tuple[tuple[int, ...], tuple[int, ...]] = ((), ())
+        suspect, fmax = False, 0.0
+        if sa == sb and sa.stable and not inside:
+            fmax = _cut(spectra[k], spectra[k + 1], count)
+            seqs = (
+                krein_sequence(model, spectra[k], fmax),
+                krein_sequence(model, spectra[k + 1], fmax),
+            )
+            suspect = seqs[0] != seqs[1]
+        if sa != sb or inside or suspect:
+            tasks.append((Cell(a, b, sa, sb, inside, suspect, fmax), seqs))
+    if executor is None:
+        results = [refine_cell(model, cell, seqs) for cell, seqs in tasks]
+    else:
+        futures = [executor.submit(refine_cell, model, cell, seqs) for cell, seqs in tasks]
+        results = [f.result() for f in futures]
+    found = [t for trans, _ in results for t in trans]
+    return found, sum(c for _, c in results)

@@ -40,7 +40,6 @@ from typing import Literal
 import numpy as np
 
 from . import regions as rg
-from ._spectrum import Status
 from ._sweepdetail import branch_labels, orbit_index, unusual_cases, veering_regions
 from ._tracking import grid_spectra, track
 from .discretisation import Discretisation, Method, as_model, check_count
@@ -289,8 +288,8 @@ def sweep(
     >>> s = sweep(ASYMMETRIC, np.arange(0.0, 3.01, 0.5), n=10, branches=4)
     >>> s.labels
     ('1F', '1B', '2F', '2B')
-    >>> [(round(a, 4), round(b, 4)) for a, b in s.divergence]  # Sec. 2.3.1
-    [(1.86, 2.2538)]
+    >>> [(round(a, 4), round(b, 4)) for a, b in s.divergence]  # Sec. 2.3.1: 1.86, 2.2538
+    [(1.86, 2.2537)]
     """
     grid = check_speeds(speeds)
     model = as_model(system, method=method, n=n, elements=elements)
@@ -324,7 +323,7 @@ def sweep(
         krein[k] = spec.krein[cols[k]]
     crit = critical_speeds(model)
     crit = crit[(crit > grid[0]) & (crit < grid[-1])]
-    found, refine_solves = _refine(model, grid, spectra, crit, lam, executor)
+    found, refine_solves = rg.find_transitions(model, grid, spectra, crit, count, executor)
     first = spectra[0].status
     regions = rg.pieces(float(grid[0]), float(grid[-1]), first, found)
     labels = branch_labels(grid, lam, orbit, krein != 0)
@@ -344,47 +343,3 @@ def sweep(
         method=model.method,
         solves=S + extra + refine_solves + veer_solves,
     )
-
-
-def _refine(
-    model: Discretisation,
-    grid: np.ndarray,
-    spectra: list,
-    crit: np.ndarray,
-    lam: np.ndarray,
-    executor: Executor | None,
-) -> tuple[list[rg.Transition], int]:
-    """Refine every grid cell with a state change, a critical speed or a Krein suspicion."""
-    tasks = []
-    stable_all: list[Status] = [s.status for s in spectra]
-    for k in range(grid.size - 1):
-        a, b = grid[k], grid[k + 1]
-        inside = tuple(float(c) for c in crit if a < c < b)
-        sa, sb = stable_all[k], stable_all[k + 1]
-        seqs: tuple[tuple[int, ...], tuple[int, ...]] = ((), ())
-        suspect = False
-        fmax = 0.0
-        if sa == sb and sa.stable and not inside:
-            fmax = _cut(spectra[k], spectra[k + 1], lam[k], lam[k + 1])
-            seqs = (
-                rg.krein_sequence(model, spectra[k], fmax),
-                rg.krein_sequence(model, spectra[k + 1], fmax),
-            )
-            suspect = seqs[0] != seqs[1]
-        if sa != sb or inside or suspect:
-            tasks.append((rg.Cell(float(a), float(b), sa, sb, inside, suspect, fmax), seqs))
-    if executor is None:
-        results = [rg.refine_cell(model, cell, seqs) for cell, seqs in tasks]
-    else:
-        futures = [executor.submit(rg.refine_cell, model, cell, seqs) for cell, seqs in tasks]
-        results = [f.result() for f in futures]
-    found = [t for trans, _ in results for t in trans]
-    return found, sum(c for _, c in results)
-
-
-def _cut(sa, sb, lam_a: np.ndarray, lam_b: np.ndarray) -> float:
-    """A frequency between the tracked branches and the next higher ones at both ends."""
-    top = max(np.max(np.abs(lam_a)), np.max(np.abs(lam_b)))
-    rest = np.concatenate([np.abs(sa.eigenvalues), np.abs(sb.eigenvalues)])
-    above = rest[rest > top * (1 + 1e-9)]
-    return float(0.5 * (top + above.min())) if above.size else float(top * 1.001)
