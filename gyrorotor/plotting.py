@@ -186,6 +186,9 @@ def campbell_plot(result: SpeedSweep, frame: str = "rotating", ax=None) -> np.nd
     (2,)
     """
     freq = result.frequencies_in(frame)
+    if frame == "inertial":  # no vertical connectors where the orbit type flips
+        flip = np.diff(np.sign(result.orbit), axis=0, prepend=np.sign(result.orbit[:1])) != 0
+        freq = np.where(flip, np.nan, freq)
     ax = _axes_pair(ax)
     sx, sf, xlabel, flabel, rlabel = _units(result.params)
     rate = sf * 2 * np.pi  # 1/s per nondimensional rate

@@ -16,8 +16,8 @@ on a grid of spin speeds and returns a :class:`SpeedSweep`:
 - **Frames.**  ``frequencies`` are rotating-frame, ``omega = Im(lambda)``.
   ``inertial_frequencies`` are ``omega + W`` where the mode orbits forward
   and ``|omega - W|`` where it orbits backward (Chapter 4), NaN where the
-  branch is unstable.  Forward branches meet ``omega_inertial = W`` at the
-  critical speeds.
+  branch is unstable or its orbit is mixed (veering regions).  Forward
+  branches meet ``omega_inertial = W`` at the critical speeds.
 - **Stability.**  ``divergence`` and ``flutter`` are speed intervals with
   boundaries accurate to 1e-6 (:mod:`gyrorotor.regions`): critical speeds
   from :func:`gyrorotor.modes.critical_speeds` and bisected coalescences,
@@ -47,9 +47,11 @@ from .modal import shear_energy_ratio
 from .modes import critical_speeds
 from .params import BeamTipBody
 
-__all__ = ["Frame", "SpeedSweep", "Unusual", "Veering", "check_speeds", "sweep"]
+__all__ = ["MIXED_ORBIT", "Frame", "SpeedSweep", "Unusual", "Veering", "check_speeds", "sweep"]
 
 Frame = Literal["rotating", "inertial"]
+
+MIXED_ORBIT = 0.3  # |span-averaged orbit ratio| below this: mixed forward/backward orbits
 
 
 @dataclass(frozen=True)
@@ -156,12 +158,16 @@ class SpeedSweep:
     def inertial_frequencies(self) -> np.ndarray:
         """Inertial-frame frequencies: ``omega + W`` (forward), ``|omega - W|`` (backward).
 
-        NaN where the branch is unstable (the orbit structure is lost).
+        The orbit type is the sign of :attr:`orbit`.  NaN where the branch is
+        unstable or its orbit is mixed (``|orbit| < MIXED_ORBIT``, inside
+        veering regions): there the mode has no single inertial frequency.
+        At ``W = 0`` both rules give ``omega``.
         """
         w = self.frequencies
         W = self.speeds[:, None]
         out = np.where(self.orbit >= 0, w + W, np.abs(w - W))
-        return np.where(self.stable, out, np.nan)
+        clear = (np.abs(self.orbit) >= MIXED_ORBIT) | (W == 0)
+        return np.where(self.stable & clear, out, np.nan)
 
     def frequencies_in(self, frame: Frame = "rotating") -> np.ndarray:
         """Frequencies in the ``"rotating"`` or ``"inertial"`` frame."""
