@@ -10,6 +10,11 @@ constant in W; this module finds its pieces from a grid of speeds:
 - Every other change of state (flutter onset and end, a direct transition
   between divergence and flutter) is a coalescence of two eigenvalues, located
   by bisection to ``TOL``.
+- Two flutter regions of different branch pairs can both cover the ends of a
+  cell and hide a stable gap between them.  The fluttering frequencies then
+  jump by more than ``SLOPE`` times the cell width (branch slopes in the
+  Campbell diagram stay below it), and the cell is bisected until the gap
+  appears or the frequencies connect.
 - A flutter bubble that lies entirely between two stable grid points leaves
   both end states equal.  Two branches of opposite Krein signature must then
   have passed each other, so the sequence of signatures in frequency order
@@ -29,17 +34,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._spectrum import Spectrum, Status, eigenvalues, solve, status
+from ._spectrum import REAL_TOL, Spectrum, Status, eigenvalues, half, solve, status
 from .discretisation import Discretisation
 
 __all__ = [
     "BUBBLE_TOL",
     "DELTA",
+    "SLOPE",
     "TOL",
     "Cell",
     "Region",
     "Transition",
     "find_transitions",
+    "flutter_frequencies",
     "intervals",
     "krein_sequence",
     "pieces",
@@ -49,6 +56,7 @@ __all__ = [
 TOL = 1e-7  # bisection width of a coalescence (boundary error <= TOL / 2)
 DELTA = 1e-8  # offset from a critical speed at which the state is evaluated
 BUBBLE_TOL = 1e-3  # narrowest cell searched for a hidden flutter bubble
+SLOPE = 3.0  # bound on |d omega / d W| of a fluttering pair
 
 
 @dataclass(frozen=True)
@@ -87,6 +95,7 @@ class Cell:
     critical: tuple[float, ...]
     suspect: bool  # Krein signature sequences differ between the (stable) ends
     fmax: float  # highest frequency whose signature is compared
+    hidden: bool = False  # equal flutter states whose fluttering frequencies do not connect
 
 
 def krein_sequence(model: Discretisation, spectrum, fmax: float) -> tuple[int, ...]:
@@ -136,6 +145,35 @@ def _bubble(model, x, y, qx, qy, fmax, counter, depth=0) -> list[Transition]:
     return out
 
 
+def flutter_frequencies(rep: np.ndarray) -> np.ndarray:
+    """Sorted frequencies of the fluttering ones among branch representatives ``rep``."""
+    tol = REAL_TOL * max(1.0, float(np.max(np.abs(rep))))
+    return np.sort(rep.imag[(np.abs(rep.real) > tol) & (rep.imag > tol)])
+
+
+def _connected(fa: np.ndarray, fb: np.ndarray, width: float) -> bool:
+    return fa.size == fb.size and bool(np.all(np.abs(fa - fb) <= SLOPE * width))
+
+
+def _hidden(model, x, y, sx, fx, fy, counter) -> list[Transition]:
+    """Search an unstable cell whose fluttering frequencies jump for a hidden change."""
+    if y - x <= BUBBLE_TOL:
+        return []
+    m = 0.5 * (x + y)
+    counter[0] += 1
+    lam = eigenvalues(model, m)
+    sm = status(lam)
+    if sm != sx:
+        return _bisect(model, x, m, sx, sm, counter) + _bisect(model, m, y, sm, sx, counter)
+    fm = flutter_frequencies(lam[half(lam)])
+    out = []
+    if not _connected(fx, fm, m - x):
+        out += _hidden(model, x, m, sx, fx, fm, counter)
+    if not _connected(fm, fy, y - m):
+        out += _hidden(model, m, y, sx, fm, fy, counter)
+    return out
+
+
 def refine_cell(
     model: Discretisation, cell: Cell, sequences: tuple[tuple[int, ...], tuple[int, ...]]
 ) -> tuple[list[Transition], int]:
@@ -157,11 +195,24 @@ def refine_cell(
     for c, s_lo, s_hi in crit_events:
         if s_lo != s_hi:
             out.append(Transition(float(c), s_lo, s_hi, True))
+    ends = {cell.start: sequences[0], cell.end: sequences[1]}
+
+    def seq(x: float) -> tuple[int, ...]:
+        if x not in ends:
+            counter[0] += 1
+            ends[x] = krein_sequence(model, solve(model, x), cell.fmax)
+        return ends[x]
+
     for (x, sx), (y, sy) in zip(points[0::2], points[1::2], strict=True):
         if sx != sy:
             out += _bisect(model, x, y, sx, sy, counter)
-        elif cell.suspect and not cell.critical and sx.stable:
-            out += _bubble(model, x, y, sequences[0], sequences[1], cell.fmax, counter)
+        elif sx.stable and (cell.suspect or cell.critical) and seq(x) != seq(y):
+            out += _bubble(model, x, y, seq(x), seq(y), cell.fmax, counter)
+        elif cell.hidden and not cell.critical:
+            lx, ly = eigenvalues(model, x), eigenvalues(model, y)
+            fx, fy = flutter_frequencies(lx[half(lx)]), flutter_frequencies(ly[half(ly)])
+            counter[0] += 2
+            out += _hidden(model, x, y, sx, fx, fy, counter)
     out.sort(key=lambda t: t.speed)
     return out, counter[0]
 
@@ -224,17 +275,19 @@ def find_transitions(
         a, b = float(grid[k]), float(grid[k + 1])
         inside = tuple(float(c) for c in critical if a < c < b)
         sa, sb = spectra[k].status, spectra[k + 1].status
-        seqs: tuple[tuple[int, ...], tuple[int, ...]] = ((), ())
-        suspect, fmax = False, 0.0
-        if sa == sb and sa.stable and not inside:
-            fmax = _cut(spectra[k], spectra[k + 1], count)
-            seqs = (
-                krein_sequence(model, spectra[k], fmax),
-                krein_sequence(model, spectra[k + 1], fmax),
-            )
-            suspect = seqs[0] != seqs[1]
-        if sa != sb or inside or suspect:
-            tasks.append((Cell(a, b, sa, sb, inside, suspect, fmax), seqs))
+        fmax = _cut(spectra[k], spectra[k + 1], count)
+        seqs = (
+            krein_sequence(model, spectra[k], fmax),
+            krein_sequence(model, spectra[k + 1], fmax),
+        )
+        suspect = sa == sb and sa.stable and not inside and seqs[0] != seqs[1]
+        hidden = False
+        if sa == sb and sa.flutter > 0 and not inside:
+            fa = flutter_frequencies(spectra[k].eigenvalues)
+            fb = flutter_frequencies(spectra[k + 1].eigenvalues)
+            hidden = not _connected(fa, fb, b - a)
+        if sa != sb or inside or suspect or hidden:
+            tasks.append((Cell(a, b, sa, sb, inside, suspect, fmax, hidden), seqs))
     if executor is None:
         results = [refine_cell(model, cell, seqs) for cell, seqs in tasks]
     else:
