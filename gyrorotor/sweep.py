@@ -333,6 +333,10 @@ def sweep(
     first = spectra[0].status
     regions = rg.pieces(float(grid[0]), float(grid[-1]), first, found)
     labels = branch_labels(grid, lam, orbit, krein != 0)
+    # columns in label order: pair number, then F before B
+    order = sorted(range(count), key=lambda j: (int(labels[j][:-1]), labels[j][-1] != "F"))
+    lam, chi, orbit, krein = (a[:, order] for a in (lam, chi, orbit, krein))
+    labels = tuple(labels[j] for j in order)
     veer, veer_solves = veering_regions(model, grid, lam, orbit, krein, labels)
     return SpeedSweep(
         params=model.params,
