@@ -14,7 +14,8 @@ from gyrorotor.sweep import sweep
 
 
 class Shaft(Discretisation):
-    """Two-coordinate spinning shaft: x'' - 2W y' + (k1 - W^2) x = 0, y'' + 2W x' + (k2 - W^2) y = 0.
+    """Two-coordinate spinning shaft (undamped Jeffcott rotor in the rotating frame):
+    x'' - 2W y' + (k1 - W^2) x = 0,  y'' + 2W x' + (k2 - W^2) y = 0.
 
     Critical speeds sqrt(k1), sqrt(k2); divergence between them (k1 != k2).
     u1 = x and u2 = y everywhere along the span.
@@ -101,7 +102,8 @@ def test_symmetric_labels():
     s = sweep(SYMMETRIC, [0.0, 0.5, 1.0], n=10, branches=6)
     assert s.labels == ("1F", "1B", "2F", "2B", "3F", "3B")
     # Sec. 2.3.2, ERRATA: W = 0 frequencies 1.8475, 12.8035, 32.8257 (each double)
-    np.testing.assert_allclose(s.frequencies[0], np.repeat([1.8475, 12.8035, 32.8257], 2), atol=2e-3)
+    published = np.repeat([1.8475, 12.8035, 32.8257], 2)
+    np.testing.assert_allclose(s.frequencies[0], published, atol=2e-3)
 
 
 def test_inertial_frame_meets_spin_speed_at_critical_speeds(symmetric_sweep):
