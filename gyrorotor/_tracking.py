@@ -2,7 +2,9 @@
 
 Spectra at the grid speeds are computed first (in parallel when an executor
 is given); neighbouring spectra are then linked by :func:`gyrorotor._spectrum.link`.
-An ambiguous link is resolved by linking through the midpoint speed,
+An ambiguous link, or one where two stable branches of equal Krein signature
+swap order (they veer, so they cannot cross), is resolved by linking through
+the midpoint speed,
 recursively, to ``MAX_DEPTH`` halvings (fewer where a branch is unstable: at a
 coalescence the two eigenvectors become parallel and no step is small enough).
 """
@@ -49,6 +51,20 @@ def grid_spectra(
     return out
 
 
+def _veers_across(a: Spectrum, b: Spectrum, rows: np.ndarray, cols: np.ndarray) -> bool:
+    """True if two stable branches of equal Krein signature swap frequency order.
+
+    Such branches cannot cross (they veer), so the step must be refined until
+    the assignment follows the continuous loci.
+    """
+    ka, kb = a.krein[rows], b.krein[cols]
+    wa, wb = a.eigenvalues[rows].imag, b.eigenvalues[cols].imag
+    ok = (ka != 0) & (ka == kb)
+    same = ok[:, None] & ok[None, :] & (ka[:, None] == ka[None, :])
+    swap = np.sign(wa[:, None] - wa[None, :]) * np.sign(wb[:, None] - wb[None, :]) < 0
+    return bool(np.any(same & swap))
+
+
 def _link_refined(
     model: Discretisation,
     a: Spectrum,
@@ -64,6 +80,7 @@ def _link_refined(
         prev_lam = previous[1]
         ratio = (b.speed - a.speed) / (a.speed - previous[0])
     cols, confident = link(model, a, b, rows, prev_lam, ratio)
+    confident = confident and not _veers_across(a, b, rows, cols)
     limit = MAX_DEPTH if (a.status.stable and b.status.stable) else _UNSTABLE_DEPTH
     if confident or depth >= limit:
         return cols, (a.speed, a.eigenvalues[rows])
