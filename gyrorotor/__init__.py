@@ -34,6 +34,14 @@ from .plotting import modes_plot
 
 # --- end gyrorotor core ---
 
+# isort: split
+# --- speed sweeps (issue 7): tracked Campbell diagrams, stability regions and maps ---
+from .plotting import campbell_plot, chi_plot, locus_plot, stability_map_plot
+from .stability import StabilityMap, StabilityRegions, stability_map, stability_regions
+from .sweep import SpeedSweep, sweep
+
+# --- end speed sweeps ---
+
 __all__ = [
     "ASYMMETRIC",
     "SYMMETRIC",
@@ -64,4 +72,15 @@ __all__ = [
     "orbit_ratio",
     "select_modes",
     "shear_energy_ratio",
+    # speed sweeps (issue 7)
+    "SpeedSweep",
+    "StabilityMap",
+    "StabilityRegions",
+    "campbell_plot",
+    "chi_plot",
+    "locus_plot",
+    "stability_map",
+    "stability_map_plot",
+    "stability_regions",
+    "sweep",
 ]
