@@ -1,0 +1,73 @@
+"""Speed-sweep benchmark (issue 7).
+
+1. Stability regions of the asymmetric preset (n = 25) on 0..80, boundaries to 1e-6:
+   a 0.5 grid with refinement versus a uniform 1e-3 grid (which only resolves 1e-3).
+   The uniform grid's 80001 eigen-solves are counted exactly; its wall time is measured
+   on a contiguous block of 2000 speeds and scaled (running all of it takes ~15 min).
+2. Process-pool speed-up (2 workers) for a 40-value stability map (alpha, n = 10).
+
+Run: ``OMP_NUM_THREADS=1 python benchmarks/bench_sweep.py``.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import time  # noqa: E402
+from concurrent.futures import ProcessPoolExecutor  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from gyrorotor import ASYMMETRIC  # noqa: E402
+from gyrorotor._spectrum import eigenvalues, status  # noqa: E402
+from gyrorotor.galerkin import galerkin  # noqa: E402
+from gyrorotor.stability import stability_map, stability_regions  # noqa: E402
+
+
+def adaptive_vs_uniform() -> None:
+    model = galerkin(ASYMMETRIC, n=25)
+    t0 = time.perf_counter()
+    r = stability_regions(model, np.arange(0.0, 80.0 + 1e-9, 0.5))
+    t_adaptive = time.perf_counter() - t0
+    uniform = np.arange(0.0, 80.0 + 1e-9, 1e-3)
+    block = uniform[55000:57000]  # across F7
+    t0 = time.perf_counter()
+    states = [status(eigenvalues(model, w)) for w in block]
+    t_block = time.perf_counter() - t0
+    t_uniform = t_block * uniform.size / block.size
+    # the uniform grid sees F7 to within its step
+    onset = block[next(i for i, s in enumerate(states) if s.flutter)]
+    f7 = next(f for f in r.flutter if 55 < f[0] < 57)
+    print("stability regions of ASYMMETRIC, n = 25, 0..80")
+    print(f"  adaptive (0.5 grid + refinement to 1e-6): {r.solves:6d} solves, {t_adaptive:7.1f} s")
+    print(f"  uniform 1e-3 grid:                        {uniform.size:6d} solves, "
+          f"{t_uniform:7.1f} s (scaled from {block.size} in {t_block:.1f} s)")
+    print(f"  ratio uniform/adaptive: solves {uniform.size / r.solves:.0f}x, "
+          f"wall time {t_uniform / t_adaptive:.0f}x")
+    print(f"  F7 onset: adaptive {f7[0]:.7f}, uniform grid {onset:.3f} (within its 1e-3 step)")
+    print(f"  {len(r.divergence)} divergence and {len(r.flutter)} flutter intervals")
+
+
+def pool_speedup() -> None:
+    values = np.linspace(1.0, 3.0, 40)
+    speeds = np.arange(0.0, 60.0 + 1e-9, 2.0)
+    t0 = time.perf_counter()
+    serial = stability_map(ASYMMETRIC, "alpha", values, speeds, n=10)
+    t_serial = time.perf_counter() - t0
+    with ProcessPoolExecutor(2) as ex:
+        ex.submit(int, 0).result()  # start the workers outside the timing
+        t0 = time.perf_counter()
+        pooled = stability_map(ASYMMETRIC, "alpha", values, speeds, n=10, executor=ex)
+        t_pool = time.perf_counter() - t0
+    same = serial.divergence == pooled.divergence and serial.flutter == pooled.flutter
+    print("stability map, 40 values of alpha, n = 10, speeds 0..60")
+    print(f"  serial {t_serial:.1f} s, process pool (2 workers) {t_pool:.1f} s, "
+          f"speed-up {t_serial / t_pool:.2f}x on {os.cpu_count()} cores; identical: {same}")
+
+
+if __name__ == "__main__":
+    adaptive_vs_uniform()
+    pool_speedup()
