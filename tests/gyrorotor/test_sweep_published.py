@@ -71,3 +71,35 @@ def test_labels_and_stationary_frequencies(asym):
 def test_chi_stationary_second_pair(asym):
     # Sec. 2.3.2: chi = 0.194 (forward) and 0.254 (backward) for the second pair at W = 0
     np.testing.assert_allclose(asym.chi[0, [2, 3]], [0.194, 0.254], atol=5e-4)
+
+
+@pytest.fixture(scope="module")
+def nu11_014():
+    import warnings
+    from dataclasses import replace
+
+    from gyrorotor.params import PhysicalityWarning
+    from gyrorotor.stability import stability_regions
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PhysicalityWarning)  # nu11 > nu22 + nu33
+        system = replace(ASYMMETRIC, nu11=0.014)
+    return stability_regions(system, np.arange(26.0, 50.01, 3.0), n=25)
+
+
+def test_unusual_instabilities_nu11_0014(nu11_014):
+    # Sec. 2.3.4, Fig. 2.12(a-d), nu11 = 0.014 (ERRATA: not 0.14).  Published: critical
+    # speeds 28.098, 41.827 (C) and 48.646 (C); two eigenvalues diverge between C and the
+    # real coalescence D = 41.906, where divergence turns directly into flutter; flutter
+    # turns directly into divergence at B = 46.088.
+    r = nu11_014
+    kinds = {u.kind: u for u in r.unusual if u.kind != "multiple-divergence"}
+    assert kinds["divergence-to-flutter"].start == pytest.approx(41.906, abs=0.015)
+    assert kinds["flutter-to-divergence"].start == pytest.approx(46.088, abs=5e-3)
+    multiple = [u for u in r.unusual if u.kind == "multiple-divergence"]
+    assert len(multiple) == 2
+    # between C and D: the model's C is the nu11-independent 41.8149 (Sec. 2.3.4 lists 41.82
+    # among the unchanging critical speeds; 41.827 is printed for this case)
+    np.testing.assert_allclose([multiple[0].start, multiple[0].end], [41.827, 41.906], atol=0.015)
+    np.testing.assert_allclose(r.critical_speeds, [28.098, 41.827, 48.646], atol=0.015)
+    assert r.critical_speeds[2] == pytest.approx(48.646, abs=5e-4)
