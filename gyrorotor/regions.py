@@ -15,11 +15,12 @@ constant in W; this module finds its pieces from a grid of speeds:
   jump by more than ``SLOPE`` times the cell width (branch slopes in the
   Campbell diagram stay below it), and the cell is bisected until the gap
   appears or the frequencies connect.
-- A flutter bubble that lies entirely between two stable grid points leaves
-  both end states equal.  Two branches of opposite Krein signature must then
-  have passed each other, so the sequence of signatures in frequency order
-  differs between the ends.  Such cells are bisected (eigenvectors needed)
-  until a speed inside the bubble is found or the cell is narrower than
+- A flutter bubble that lies entirely between two grid points (or between
+  two bisection points more than ``WIDE`` apart) leaves both end states
+  equal.  Two stable branches of opposite Krein signature must then have
+  passed each other, so the sequence of signatures in frequency order
+  differs between the ends.  Such intervals are halved (eigenvectors needed)
+  until a speed inside the bubble is found or they are narrower than
   ``BUBBLE_TOL``.
 
 The functions here are pure and picklable, so cells can be refined in
@@ -42,6 +43,7 @@ __all__ = [
     "DELTA",
     "SLOPE",
     "TOL",
+    "WIDE",
     "Cell",
     "Region",
     "Transition",
@@ -56,7 +58,8 @@ __all__ = [
 TOL = 1e-7  # bisection width of a coalescence (boundary error <= TOL / 2)
 DELTA = 1e-8  # offset from a critical speed at which the state is evaluated
 BUBBLE_TOL = 1e-3  # narrowest cell searched for a hidden flutter bubble
-SLOPE = 3.0  # bound on |d omega / d W| of a fluttering pair
+SLOPE = 3.0  # bound on |d omega / d W| of a fluttering pair (plus a sqrt term)
+WIDE = 0.05  # bisection halves wider than this are searched for hidden bubbles too
 
 
 @dataclass(frozen=True)
@@ -93,7 +96,7 @@ class Cell:
     before: Status
     after: Status
     critical: tuple[float, ...]
-    suspect: bool  # Krein signature sequences differ between the (stable) ends
+    suspect: bool  # Krein signature sequences differ between the (equal-state) ends
     fmax: float  # highest frequency whose signature is compared
     hidden: bool = False  # equal flutter states whose fluttering frequencies do not connect
 
@@ -106,45 +109,6 @@ def krein_sequence(model: Discretisation, spectrum, fmax: float) -> tuple[int, .
     return tuple(int(v) for v in k[keep][np.argsort(w[keep], kind="stable")])
 
 
-def _state(model: Discretisation, speed: float, counter: list[int]) -> Status:
-    counter[0] += 1
-    return status(eigenvalues(model, speed))
-
-
-def _bisect(model, x, y, sx, sy, counter) -> list[Transition]:
-    if y - x <= TOL:
-        return [Transition(0.5 * (x + y), sx, sy, False)]
-    m = 0.5 * (x + y)
-    sm = _state(model, m, counter)
-    out = []
-    if sm != sx:
-        out += _bisect(model, x, m, sx, sm, counter)
-    if sm != sy:
-        out += _bisect(model, m, y, sm, sy, counter)
-    return out
-
-
-def _bubble(model, x, y, qx, qy, fmax, counter, depth=0) -> list[Transition]:
-    """Search a stable cell whose signature sequences ``qx``, ``qy`` differ."""
-    if y - x <= BUBBLE_TOL:
-        return []
-    m = 0.5 * (x + y)
-    counter[0] += 1
-    spec = solve(model, m)
-    if not spec.status.stable:
-        stable = Status(0, 0)
-        return _bisect(model, x, m, stable, spec.status, counter) + _bisect(
-            model, m, y, spec.status, stable, counter
-        )
-    qm = krein_sequence(model, spec, fmax)
-    out = []
-    if qm != qx:
-        out += _bubble(model, x, m, qx, qm, fmax, counter, depth + 1)
-    if qm != qy:
-        out += _bubble(model, m, y, qm, qy, fmax, counter, depth + 1)
-    return out
-
-
 def flutter_frequencies(rep: np.ndarray) -> np.ndarray:
     """Sorted frequencies of the fluttering ones among branch representatives ``rep``."""
     tol = REAL_TOL * max(1.0, float(np.max(np.abs(rep))))
@@ -152,69 +116,107 @@ def flutter_frequencies(rep: np.ndarray) -> np.ndarray:
 
 
 def _connected(fa: np.ndarray, fb: np.ndarray, width: float) -> bool:
-    return fa.size == fb.size and bool(np.all(np.abs(fa - fb) <= SLOPE * width))
+    """Can the fluttering frequencies ``fa`` continue to ``fb`` over ``width``?
+
+    Allows ``SLOPE (width + sqrt(width))``: a bounded slope, plus the square-root
+    growth of the frequency next to a coalescence on the real axis.
+    """
+    bound = SLOPE * (width + np.sqrt(width))
+    return fa.size == fb.size and bool(np.all(np.abs(fa - fb) <= bound))
 
 
-def _hidden(model, x, y, sx, fx, fy, counter) -> list[Transition]:
-    """Search an unstable cell whose fluttering frequencies jump for a hidden change."""
-    if y - x <= BUBBLE_TOL:
+class _Refiner:
+    """Recursive search of one cell; caches solves, counts them."""
+
+    def __init__(self, model: Discretisation, fmax: float) -> None:
+        self.model, self.fmax = model, fmax
+        self.solves = 0
+        self._states: dict[float, Status] = {}
+        self._seqs: dict[float, tuple[int, ...]] = {}
+        self._flutter: dict[float, np.ndarray] = {}
+
+    def state(self, x: float) -> Status:
+        if x not in self._states:
+            self.solves += 1
+            self._states[x] = status(eigenvalues(self.model, x))
+        return self._states[x]
+
+    def seq(self, x: float) -> tuple[int, ...]:
+        if x not in self._seqs:
+            self.solves += 1
+            spec = solve(self.model, x)
+            self._states.setdefault(x, spec.status)
+            self._seqs[x] = krein_sequence(self.model, spec, self.fmax)
+        return self._seqs[x]
+
+    def flutter(self, x: float) -> np.ndarray:
+        if x not in self._flutter:
+            self.solves += 1
+            lam = eigenvalues(self.model, x)
+            self._flutter[x] = flutter_frequencies(lam[half(lam)])
+        return self._flutter[x]
+
+    def piece(self, x: float, y: float, sx: Status, sy: Status, deep: bool = True) -> list:
+        """All changes in ``[x, y]``; equal end states are searched when ``deep``."""
+        if sx != sy:
+            return self.bisect(x, y, sx, sy)
+        if not deep or y - x <= BUBBLE_TOL:
+            return []
+        if self.seq(x) != self.seq(y):
+            return self.bubble(x, y, sx)
+        if sx.flutter and not _connected(self.flutter(x), self.flutter(y), y - x):
+            return self.bubble(x, y, sx, hidden=True)
         return []
-    m = 0.5 * (x + y)
-    counter[0] += 1
-    lam = eigenvalues(model, m)
-    sm = status(lam)
-    if sm != sx:
-        return _bisect(model, x, m, sx, sm, counter) + _bisect(model, m, y, sm, sx, counter)
-    fm = flutter_frequencies(lam[half(lam)])
-    out = []
-    if not _connected(fx, fm, m - x):
-        out += _hidden(model, x, m, sx, fx, fm, counter)
-    if not _connected(fm, fy, y - m):
-        out += _hidden(model, m, y, sx, fm, fy, counter)
-    return out
+
+    def bisect(self, x: float, y: float, sx: Status, sy: Status) -> list:
+        if y - x <= TOL:
+            return [Transition(0.5 * (x + y), sx, sy, False)]
+        m = 0.5 * (x + y)
+        sm = self.state(m)
+        # a half whose ends agree may still hide a bubble when it is wide
+        return self.piece(x, m, sx, sm, m - x > WIDE) + self.piece(m, y, sm, sy, y - m > WIDE)
+
+    def bubble(self, x: float, y: float, s: Status, hidden: bool = False) -> list:
+        """Halve ``[x, y]`` (equal end states ``s``) towards where the ends disagree."""
+        if y - x <= BUBBLE_TOL:
+            return []
+        m = 0.5 * (x + y)
+        sm = self.state(m)
+        if sm != s:
+            return self.bisect(x, m, s, sm) + self.bisect(m, y, sm, s)
+        out = []
+        for a, b in ((x, m), (m, y)):
+            if hidden:
+                if not _connected(self.flutter(a), self.flutter(b), b - a):
+                    out += self.bubble(a, b, s, hidden=True)
+            elif self.seq(a) != self.seq(b):
+                out += self.bubble(a, b, s)
+        return out
 
 
 def refine_cell(
     model: Discretisation, cell: Cell, sequences: tuple[tuple[int, ...], tuple[int, ...]]
 ) -> tuple[list[Transition], int]:
     """All state changes inside ``cell`` and the number of eigen-solves used."""
-    counter = [0]
+    r = _Refiner(model, cell.fmax)
+    r._states.update({cell.start: cell.before, cell.end: cell.after})
+    r._seqs.update({cell.start: sequences[0], cell.end: sequences[1]})
     # breakpoints: the critical speeds, with the states just either side
     points = [(cell.start, cell.before)]
-    crit_events = []
+    out: list[Transition] = []
     for c in cell.critical:
         lo, hi = c - DELTA, c + DELTA
         if lo <= points[-1][0] or hi >= cell.end:
             continue  # too close to a neighbour: leave it to bisection
-        s_lo, s_hi = _state(model, lo, counter), _state(model, hi, counter)
-        points.append((lo, s_lo))
-        crit_events.append((c, s_lo, s_hi))
-        points.append((hi, s_hi))
-    points.append((cell.end, cell.after))
-    out: list[Transition] = []
-    for c, s_lo, s_hi in crit_events:
+        s_lo, s_hi = r.state(lo), r.state(hi)
         if s_lo != s_hi:
             out.append(Transition(float(c), s_lo, s_hi, True))
-    ends = {cell.start: sequences[0], cell.end: sequences[1]}
-
-    def seq(x: float) -> tuple[int, ...]:
-        if x not in ends:
-            counter[0] += 1
-            ends[x] = krein_sequence(model, solve(model, x), cell.fmax)
-        return ends[x]
-
+        points += [(lo, s_lo), (hi, s_hi)]
+    points.append((cell.end, cell.after))
     for (x, sx), (y, sy) in zip(points[0::2], points[1::2], strict=True):
-        if sx != sy:
-            out += _bisect(model, x, y, sx, sy, counter)
-        elif sx.stable and (cell.suspect or cell.critical) and seq(x) != seq(y):
-            out += _bubble(model, x, y, seq(x), seq(y), cell.fmax, counter)
-        elif cell.hidden and not cell.critical:
-            lx, ly = eigenvalues(model, x), eigenvalues(model, y)
-            fx, fy = flutter_frequencies(lx[half(lx)]), flutter_frequencies(ly[half(ly)])
-            counter[0] += 2
-            out += _hidden(model, x, y, sx, fx, fy, counter)
+        out += r.piece(x, y, sx, sy)
     out.sort(key=lambda t: t.speed)
-    return out, counter[0]
+    return out, r.solves
 
 
 def pieces(
@@ -280,7 +282,7 @@ def find_transitions(
             krein_sequence(model, spectra[k], fmax),
             krein_sequence(model, spectra[k + 1], fmax),
         )
-        suspect = sa == sb and sa.stable and not inside and seqs[0] != seqs[1]
+        suspect = sa == sb and not inside and seqs[0] != seqs[1]
         hidden = False
         if sa == sb and sa.flutter > 0 and not inside:
             fa = flutter_frequencies(spectra[k].eigenvalues)

@@ -32,7 +32,7 @@ def test_flutter_count_is_grid_independent(step):
     # issue 7: the flutter region count on 0..60 (n = 25) does not change with the grid
     reference = stability_regions(ASYMMETRIC, np.arange(0.0, 60.0 + 1e-9, 1.0))
     other = stability_regions(ASYMMETRIC, np.arange(0.0, 60.0 + 1e-9, step))
-    assert len(reference.flutter) == 7
+    assert len(reference.flutter) == 8  # incl. the bubble at 41.01 inside a divergence region
     _assert_same(other, reference)
 
 
