@@ -33,6 +33,12 @@ from .modes import Modes, critical_speeds, modes
 from .plotting import modes_plot
 
 # --- end gyrorotor core ---
+# isort: split
+# --- gyrorotor verification (issue 3): closed form, finite elements ---
+from . import closed_form
+from .fem import FEModel, fem
+
+# --- end gyrorotor verification ---
 
 # isort: split
 # --- speed sweeps (issue 7): tracked Campbell diagrams, stability regions and maps ---
@@ -83,4 +89,8 @@ __all__ = [
     "stability_map_plot",
     "stability_regions",
     "sweep",
+    # gyrorotor verification (issue 3)
+    "FEModel",
+    "closed_form",
+    "fem",
 ]
