@@ -91,10 +91,10 @@ def run(out: pathlib.Path) -> list[Row]:
     ax.figure.savefig(out / "sweep_chi.png", dpi=110)
     plt.close(ax.figure)
 
-    smap = g.stability_map(g.ASYMMETRIC, "alpha", np.linspace(1.0, 4.0, 10),
-                           np.arange(0.0, 80.01, 4.0), n=10)
+    smap = g.stability_map(g.ASYMMETRIC, "alpha", np.linspace(1.0, 4.0, 7),
+                           np.arange(0.0, 60.01, 4.0), n=8)
     ax = smap.plot()
-    ax.set_title("stability versus alpha (n = 10), cf. Fig. 2.10(a)")
+    ax.set_title("stability versus alpha (n = 8), cf. Fig. 2.10(a)")
     ax.figure.savefig(out / "sweep_stability_map_alpha.png", dpi=110)
     plt.close(ax.figure)
 
