@@ -4,8 +4,9 @@ The asymmetric system's divergence and flutter boundaries (refined to 1e-6
 from a coarse grid), the shear strain energy ratios across veering V5, and the
 unusual instabilities of Sec. 2.3.4 with nu11 = 0.014, each against the
 dissertation's printed value.  Figures: Campbell diagrams in the rotating and
-inertial frames (Fig. 2.2), chi versus speed (Fig. 2.5), the stability map
-versus alpha (Fig. 2.10a) and the eigenvalue loci for nu11 = 0.014 (Fig. 2.12b).
+inertial frames (Fig. 2.2), chi versus speed (Fig. 2.5), the V5 mode shapes
+with forward-orbit spans (Fig. 2.6c, g), the stability map versus alpha
+(Fig. 2.10a) and the eigenvalue loci for nu11 = 0.014 (Fig. 2.12b).
 """
 
 from __future__ import annotations
@@ -69,6 +70,26 @@ def _unusual_rows(r: g.StabilityRegions) -> list[Row]:
     ]
 
 
+def _span_rows(out: pathlib.Path) -> list[Row]:
+    model = g.galerkin(g.ASYMMETRIC, n=25)
+    m = g.modes(model, 25.6, grid=np.linspace(0.0, 1.0, 401))
+    rows: list[Row] = []
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8), layout="constrained")
+    for ax, (name, w, pub) in zip(axes, (("upper", 37.797, (0.228, 0.928)),
+                                         ("lower", 37.355, (0.256, 0.871))), strict=True):
+        k = int(np.argmin(np.abs(m.frequencies - w)))
+        spans = g.orbit_spans(model, m.q[:, k], "forward")
+        rows.append((f"V5 {name} locus W=25.6: forward span 1 end", "Sec. 2.3.3, Fig. 2.6",
+                     pub[0], spans[0][1]))
+        rows.append((f"V5 {name} locus W=25.6: forward span 2 start", "Sec. 2.3.3, Fig. 2.6",
+                     pub[1], spans[1][0]))
+        g.spans_plot(m, mode=k, ax=ax)
+    fig.suptitle("veering V5: coupled modes with forward-orbit spans shaded, cf. Fig. 2.6(c, g)")
+    fig.savefig(out / "sweep_V5_spans.png", dpi=110)
+    plt.close(fig)
+    return rows
+
+
 def run(out: pathlib.Path) -> list[Row]:
     out = pathlib.Path(out)
     speeds = np.union1d(np.arange(0.0, 60.01, 1.0), [25.5])
@@ -79,6 +100,7 @@ def run(out: pathlib.Path) -> list[Row]:
         wide = replace(g.ASYMMETRIC, nu11=0.014)
     regions = g.stability_regions(wide, np.arange(26.0, 50.01, 3.0), n=25)
     rows += _unusual_rows(regions)
+    rows += _span_rows(out)
 
     for frame in ("rotating", "inertial"):
         ax = asym.plot(frame=frame)

@@ -42,6 +42,7 @@ from .fem import FEModel, fem
 
 # isort: split
 # --- speed sweeps (issue 7): tracked Campbell diagrams, stability regions and maps ---
+from .orbits import orbit_spans, orbits_plot, spans_plot
 from .plotting import campbell_plot, chi_plot, locus_plot, stability_map_plot
 from .stability import StabilityMap, StabilityRegions, stability_map, stability_regions
 from .sweep import SpeedSweep, sweep
@@ -85,6 +86,9 @@ __all__ = [
     "campbell_plot",
     "chi_plot",
     "locus_plot",
+    "orbit_spans",
+    "orbits_plot",
+    "spans_plot",
     "stability_map",
     "stability_map_plot",
     "stability_regions",

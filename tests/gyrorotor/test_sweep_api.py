@@ -8,7 +8,8 @@ import pytest
 
 import gyrorotor
 
-MODULES = [importlib.import_module(f"gyrorotor.{m}") for m in ("sweep", "stability", "cli")]
+NAMES = ("sweep", "stability", "cli", "orbits")
+MODULES = [importlib.import_module(f"gyrorotor.{m}") for m in NAMES]
 FUNCTIONS = [
     (m.__name__, name, obj)
     for m in MODULES
