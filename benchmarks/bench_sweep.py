@@ -4,7 +4,7 @@
    a 0.5 grid with refinement versus a uniform 1e-3 grid (which only resolves 1e-3).
    The uniform grid's 80001 eigen-solves are counted exactly; its wall time is measured
    on a contiguous block of 2000 speeds and scaled (running all of it takes ~15 min).
-2. Process-pool speed-up (2 workers) for a 40-value stability map (alpha, n = 10).
+2. Process-pool speed-up (2 workers) for a 40-value stability map (alpha, n = 10, 0..40).
 
 Run: ``OMP_NUM_THREADS=1 python benchmarks/bench_sweep.py``.
 """
@@ -53,7 +53,7 @@ def adaptive_vs_uniform() -> None:
 
 def pool_speedup() -> None:
     values = np.linspace(1.0, 3.0, 40)
-    speeds = np.arange(0.0, 60.0 + 1e-9, 2.0)
+    speeds = np.arange(0.0, 40.0 + 1e-9, 2.0)
     t0 = time.perf_counter()
     serial = stability_map(ASYMMETRIC, "alpha", values, speeds, n=10)
     t_serial = time.perf_counter() - t0
@@ -63,7 +63,7 @@ def pool_speedup() -> None:
         pooled = stability_map(ASYMMETRIC, "alpha", values, speeds, n=10, executor=ex)
         t_pool = time.perf_counter() - t0
     same = serial.divergence == pooled.divergence and serial.flutter == pooled.flutter
-    print("stability map, 40 values of alpha, n = 10, speeds 0..60")
+    print("stability map, 40 values of alpha, n = 10, speeds 0..40")
     print(f"  serial {t_serial:.1f} s, process pool (2 workers) {t_pool:.1f} s, "
           f"speed-up {t_serial / t_pool:.2f}x on {os.cpu_count()} cores; identical: {same}")
 

@@ -43,7 +43,7 @@ from .fem import FEModel, fem
 # isort: split
 # --- speed sweeps (issue 7): tracked Campbell diagrams, stability regions and maps ---
 from .orbits import orbit_spans, orbits_plot, spans_plot
-from .plotting import campbell_plot, chi_plot, locus_plot, stability_map_plot
+from .plotting import campbell_plot, chi_plot, locus_plot, regions_plot, stability_map_plot
 from .stability import StabilityMap, StabilityRegions, stability_map, stability_regions
 from .sweep import SpeedSweep, sweep
 
@@ -88,6 +88,7 @@ __all__ = [
     "locus_plot",
     "orbit_spans",
     "orbits_plot",
+    "regions_plot",
     "spans_plot",
     "stability_map",
     "stability_map_plot",

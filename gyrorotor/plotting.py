@@ -13,10 +13,17 @@ import numpy as np
 
 if TYPE_CHECKING:
     from .modes import Modes
-    from .stability import StabilityMap
+    from .stability import StabilityMap, StabilityRegions
     from .sweep import SpeedSweep
 
-__all__ = ["campbell_plot", "chi_plot", "locus_plot", "modes_plot", "stability_map_plot"]
+__all__ = [
+    "campbell_plot",
+    "chi_plot",
+    "locus_plot",
+    "modes_plot",
+    "regions_plot",
+    "stability_map_plot",
+]
 
 _ROWS = (
     (("u1", "u2"), "displacement $u/L$ (-)"),
@@ -380,4 +387,43 @@ def stability_map_plot(result: StabilityMap, ax=None):
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
+    return ax
+
+
+def regions_plot(result: StabilityRegions, ax=None):
+    """Divergence (green) and flutter (red) intervals along the speed axis, critical speeds as
+    ticks.
+
+    Parameters
+    ----------
+    result : StabilityRegions
+        Result of :func:`gyrorotor.stability.stability_regions`.
+    ax : Axes, optional
+        Axes to draw on.
+
+    Returns
+    -------
+    Axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from gyrorotor import ASYMMETRIC
+    >>> from gyrorotor.stability import stability_regions
+    >>> regions_plot(stability_regions(ASYMMETRIC, [0.0, 1.5, 3.0], n=6)).get_yticks().tolist()
+    [0.0, 1.0]
+    """
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        _, ax = plt.subplots(figsize=(7, 2.2), layout="constrained")
+    for row, kind in enumerate(("divergence", "flutter")):
+        spans = [(a, b - a) for a, b in getattr(result, kind)]
+        ax.broken_barh(spans, (row - 0.3, 0.6), color=_STATE_COLOURS[kind])
+    ax.vlines(result.critical_speeds, -0.5, 1.5, color="k", lw=0.8)
+    ax.set_yticks([0.0, 1.0], ["divergence", "flutter"])
+    ax.set_xlim(*result.speeds)
+    ax.set_xlabel("spin speed $\\hat\\Omega$ (-)")
+    ax.grid(True, axis="x", alpha=0.3)
     return ax

@@ -73,6 +73,12 @@ class StabilityRegions:
         """Speed intervals with a fluttering branch."""
         return rg.intervals(self.regions, "flutter")
 
+    def plot(self, ax=None):
+        """Intervals along the speed axis; see :func:`gyrorotor.plotting.regions_plot`."""
+        from .plotting import regions_plot
+
+        return regions_plot(self, ax=ax)
+
 
 def _regions(
     model: Discretisation, grid: np.ndarray, count: int, executor: Executor | None

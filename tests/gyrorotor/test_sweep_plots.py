@@ -72,3 +72,13 @@ def test_fem_method_matches_galerkin():
     gal = sweep(ASYMMETRIC, [1.5, 2.0, 2.5], n=10, branches=2)
     assert fem.method == "fem"
     np.testing.assert_allclose(fem.divergence, gal.divergence, atol=1e-6)
+
+
+def test_regions_plot():
+    from gyrorotor.stability import stability_regions
+
+    r = stability_regions(ASYMMETRIC, [0.0, 1.0, 2.0, 3.0], n=6)
+    ax = r.plot()
+    assert len(ax.collections) == 3  # divergence bars, flutter bars, critical speeds
+    assert ax.get_xlim() == (0.0, 3.0)
+    plt.close("all")
