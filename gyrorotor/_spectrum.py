@@ -127,6 +127,7 @@ def link(
     rows: np.ndarray,
     previous: np.ndarray | None = None,
     ratio: float = 1.0,
+    expect: np.ndarray | None = None,
 ) -> tuple[np.ndarray, bool]:
     """Assign branches of ``b`` to the tracked branches ``rows`` of ``a``.
 
@@ -143,6 +144,12 @@ def link(
         eigenvalues at ``b`` are predicted linearly.
     ratio : float
         ``(b.speed - a.speed) / (a.speed - previous speed)``.
+    expect : ndarray of int, optional
+        Krein signature each tracked branch must have at ``b`` if it is stable
+        there (0: any).  Used when a branch leaves a flutter region: through
+        the coalescence the eigenvectors carry no memory, but the branch of
+        positive signature continues as the positive one (a collision of
+        opposite signatures).  A mismatch costs 2.
 
     Returns
     -------
@@ -180,6 +187,9 @@ def link(
     cost_d = (1.0 - direct) + np.minimum(np.abs(target[:, None] - lb) / scale, 4.0)
     cost_f = (1.0 - flipped) + np.minimum(np.abs(target[:, None] - np.conj(lb)) / scale, 4.0)
     cost = np.minimum(cost_d, cost_f)
+    if expect is not None:
+        kb = b.krein[None, :]
+        cost = cost + 2.0 * ((expect[:, None] != 0) & (kb != 0) & (kb != expect[:, None]))
     r, cols = linear_sum_assignment(cost)
     best = cost[r, cols]
     others = cost.copy()

@@ -7,6 +7,9 @@ swap order (they veer, so they cannot cross), is resolved by linking through
 the midpoint speed,
 recursively, to ``MAX_DEPTH`` halvings (fewer where a branch is unstable: at a
 coalescence the two eigenvectors become parallel and no step is small enough).
+A branch that leaves a flutter region continues with the Krein signature it
+had before entering it, which makes the assignment through the coalescence
+independent of the grid.
 """
 
 from __future__ import annotations
@@ -16,7 +19,7 @@ from concurrent.futures import Executor
 
 import numpy as np
 
-from ._spectrum import Spectrum, link, solve
+from ._spectrum import REAL_TOL, Spectrum, link, solve
 from .discretisation import Discretisation
 
 __all__ = ["MAX_DEPTH", "grid_spectra", "track"]
@@ -65,29 +68,48 @@ def _veers_across(a: Spectrum, b: Spectrum, rows: np.ndarray, cols: np.ndarray) 
     return bool(np.any(same & swap))
 
 
+def _memory(spectrum: Spectrum, cols: np.ndarray, memory: np.ndarray) -> np.ndarray:
+    """Last stable Krein signature per branch; forgotten where a branch is real."""
+    lam = spectrum.eigenvalues[cols]
+    tol = REAL_TOL * max(1.0, float(np.max(np.abs(spectrum.eigenvalues))))
+    k = spectrum.krein[cols]
+    return np.where(k != 0, k, np.where(np.abs(lam.imag) <= tol, 0, memory))
+
+
+def _fluttering(spectrum: Spectrum, cols: np.ndarray) -> np.ndarray:
+    lam = spectrum.eigenvalues[cols]
+    tol = REAL_TOL * max(1.0, float(np.max(np.abs(spectrum.eigenvalues))))
+    return (np.abs(lam.real) > tol) & (lam.imag > tol)
+
+
 def _link_refined(
     model: Discretisation,
     a: Spectrum,
     b: Spectrum,
     rows: np.ndarray,
     previous: tuple[float, np.ndarray] | None,
+    memory: np.ndarray,
     depth: int,
     counter: list[int],
-) -> tuple[np.ndarray, tuple[float, np.ndarray]]:
-    """Columns of ``b`` continuing ``rows`` of ``a``; also the new predictor point."""
+) -> tuple[np.ndarray, tuple[float, np.ndarray], np.ndarray]:
+    """Columns of ``b`` continuing ``rows`` of ``a``, the new predictor point and memory."""
     prev_lam, ratio = None, 1.0
     if previous is not None and a.speed != previous[0]:
         prev_lam = previous[1]
         ratio = (b.speed - a.speed) / (a.speed - previous[0])
-    cols, confident = link(model, a, b, rows, prev_lam, ratio)
-    confident = confident and not _veers_across(a, b, rows, cols)
-    limit = MAX_DEPTH if (a.status.stable and b.status.stable) else _UNSTABLE_DEPTH
+    expect = np.where(_fluttering(a, rows), memory, 0)
+    cols, confident = link(model, a, b, rows, prev_lam, ratio, expect)
+    veers = _veers_across(a, b, rows, cols)
+    confident = confident and not veers
+    # a veering swap involves stable branches only: refine it fully even if others diverge
+    stable = a.status.stable and b.status.stable
+    limit = MAX_DEPTH if (stable or veers) else _UNSTABLE_DEPTH
     if confident or depth >= limit:
-        return cols, (a.speed, a.eigenvalues[rows])
+        return cols, (a.speed, a.eigenvalues[rows]), _memory(b, cols, memory)
     mid = solve(model, 0.5 * (a.speed + b.speed))
     counter[0] += 1
-    mid_cols, pred = _link_refined(model, a, mid, rows, previous, depth + 1, counter)
-    return _link_refined(model, mid, b, mid_cols, pred, depth + 1, counter)
+    mid_cols, pred, mem = _link_refined(model, a, mid, rows, previous, memory, depth + 1, counter)
+    return _link_refined(model, mid, b, mid_cols, pred, mem, depth + 1, counter)
 
 
 def track(
@@ -105,9 +127,10 @@ def track(
     out[0] = rows
     counter = [0]
     previous = None
+    memory = _memory(spectra[0], rows, np.zeros(count, dtype=int))
     for k in range(1, len(spectra)):
-        rows, previous = _link_refined(
-            model, spectra[k - 1], spectra[k], rows, previous, 0, counter
+        rows, previous, memory = _link_refined(
+            model, spectra[k - 1], spectra[k], rows, previous, memory, 0, counter
         )
         out[k] = rows
     return out, counter[0]

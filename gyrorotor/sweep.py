@@ -12,7 +12,8 @@ on a grid of spin speeds and returns a :class:`SpeedSweep`:
   (frequency rank at the first speed, two branches per pair) and the orbit
   (F forward, B backward) at the lowest positive speed where the branch is
   stable.  Symmetric systems keep their labels through every crossing; in
-  veering regions the labels follow the continuous loci.
+  veering regions the labels follow the continuous loci; through a flutter
+  region each branch keeps its Krein signature.
 - **Frames.**  ``frequencies`` are rotating-frame, ``omega = Im(lambda)``.
   ``inertial_frequencies`` are ``omega + W`` where the mode orbits forward
   and ``|omega - W|`` where it orbits backward (Chapter 4), NaN where the

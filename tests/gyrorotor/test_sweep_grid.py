@@ -47,3 +47,22 @@ def test_narrow_bubbles_between_grid_points():
         for w, inside in ((a - 1e-6, False), ((a + b) / 2, True), (b + 1e-6, False)):
             lam = model.eigenvalues(w)
             assert (lam.real.max() > 1e-6) == inside
+
+
+@pytest.mark.slow
+def test_veering_and_labels_are_grid_independent():
+    # the labels follow the continuous loci through every veering whatever the grid
+    from gyrorotor.sweep import sweep
+
+    model = galerkin(ASYMMETRIC, n=25)
+    fine = sweep(model, np.arange(0.0, 30.0 + 1e-9, 0.5), branches=8)
+    coarse = sweep(model, np.arange(0.0, 30.0 + 1e-9, 2.0), branches=8)
+    assert [(v.lower, v.upper) for v in fine.veering] == [
+        (v.lower, v.upper) for v in coarse.veering
+    ]
+    np.testing.assert_allclose(
+        [v.speed for v in fine.veering], [v.speed for v in coarse.veering], atol=1e-5
+    )
+    assert len(fine.veering) == 5  # 6.07, 11.54, 13.98, 17.46 and V5 at 25.58
+    k = np.searchsorted(fine.speeds, coarse.speeds)
+    np.testing.assert_allclose(fine.eigenvalues[k], coarse.eigenvalues, atol=1e-9)
