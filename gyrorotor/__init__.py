@@ -40,6 +40,15 @@ from .fem import FEModel, fem
 
 # --- end gyrorotor verification ---
 
+# isort: split
+# --- speed sweeps (issue 7): tracked Campbell diagrams, stability regions and maps ---
+from .orbits import orbit_spans, orbits_plot, spans_plot
+from .plotting import campbell_plot, chi_plot, locus_plot, regions_plot, stability_map_plot
+from .stability import StabilityMap, StabilityRegions, stability_map, stability_regions
+from .sweep import SpeedSweep, sweep
+
+# --- end speed sweeps ---
+
 __all__ = [
     "ASYMMETRIC",
     "SYMMETRIC",
@@ -70,6 +79,21 @@ __all__ = [
     "orbit_ratio",
     "select_modes",
     "shear_energy_ratio",
+    # speed sweeps (issue 7)
+    "SpeedSweep",
+    "StabilityMap",
+    "StabilityRegions",
+    "campbell_plot",
+    "chi_plot",
+    "locus_plot",
+    "orbit_spans",
+    "orbits_plot",
+    "regions_plot",
+    "spans_plot",
+    "stability_map",
+    "stability_map_plot",
+    "stability_regions",
+    "sweep",
     # gyrorotor verification (issue 3)
     "FEModel",
     "closed_form",
