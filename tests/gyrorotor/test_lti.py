@@ -109,7 +109,9 @@ def test_static_reciprocity(small, speed):
     np.testing.assert_allclose(G, G.T, rtol=1e-9, atol=1e-14)
 
 
-@pytest.mark.parametrize(("kappa", "expected"), [(math.inf, 1 / 3), (200.0, 1 / 3 + 1 / (0.5 * 200))])
+@pytest.mark.parametrize(
+    ("kappa", "expected"), [(math.inf, 1 / 3), (200.0, 1 / 3 + 1 / (0.5 * 200))]
+)
 def test_dc_gain_of_bare_cantilever(kappa, expected):
     """Tip deflection F L^3/(3 E I) (+ F L / (k G A) with shear): 1/3 (+ 1/(k kappa))."""
     bare = replace(SYMMETRIC, kappa=kappa, mu=0.0 if math.isinf(kappa) else 0.001, k13=0.5,
