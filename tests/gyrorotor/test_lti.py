@@ -14,7 +14,7 @@ from gyrorotor import ASYMMETRIC, SYMMETRIC, Scales, discretise
 from gyrorotor.lti import rpm, statespace_family, to_rpm, to_statespace
 from gyrorotor.lti_damping import ModalDamping, Rayleigh
 from gyrorotor.lti_reduction import reduction_error
-from gyrorotor.modes import critical_speeds
+from gyrorotor.modes import critical_speeds, modes
 
 PRESETS = {"symmetric": SYMMETRIC, "asymmetric": ASYMMETRIC}
 
@@ -70,11 +70,14 @@ def test_a_pole_vanishes_at_published_critical_speeds(full, preset, speed):
 
 
 @pytest.mark.parametrize("preset", ["symmetric", "asymmetric"])
-@pytest.mark.parametrize("speed", [0.0, 1.5, 1.86, 2.2537, 13.6597, 25.6, 36.8033, 56.0])
-def test_poles_equal_model_eigenvalues(full, preset, speed):
+@pytest.mark.parametrize(
+    "speed", [0.0, 1.5, 1.8600, 2.2537, 13.6597, 16.1032, 25.6, 36.8033, 41.8149, 55.6, 56.0, 56.7]
+)
+def test_poles_equal_modes_eigenvalues(full, preset, speed):
+    """Speeds of the presets' published tables: Sec. 2.3.1/2.3.2, Table 4.3, ERRATA.md."""
     model = full[preset]
     poles = to_statespace(model, speed, inputs="F1", outputs="u1c").poles()
-    eig = model.eigenvalues(speed)
+    eig = modes(model, speed).eigenvalues
     key = lambda z: np.lexsort((np.round(z.real, 8), np.round(z.imag, 8)))  # noqa: E731
     scale = np.max(np.abs(eig))
     np.testing.assert_allclose(poles[key(poles)], eig[key(eig)], atol=1e-9 * scale)
