@@ -24,6 +24,23 @@ from .plotting import modes_plot
 
 # --- end gyrorotor core ---
 
+# isort: split
+# --- python-control export and tuning (issue 6) ---
+from .lti import from_rpm, rpm, statespace_family, to_rpm, to_statespace
+from .lti_damping import ModalDamping, Rayleigh, parse_damping
+from .lti_reduction import ReductionReport, reduction_error
+from .tuning import (
+    CriticalSpeedMargin,
+    Design,
+    FrequencySplit,
+    ModeFrequency,
+    ModeMatch,
+    TuningResult,
+    tune,
+)
+
+# --- end python-control export and tuning ---
+
 __all__ = [
     "ASYMMETRIC",
     "SYMMETRIC",
@@ -46,4 +63,22 @@ __all__ = [
     "orbit_ratio",
     "select_modes",
     "shear_energy_ratio",
+    # python-control export and tuning (issue 6)
+    "CriticalSpeedMargin",
+    "Design",
+    "FrequencySplit",
+    "ModalDamping",
+    "ModeFrequency",
+    "ModeMatch",
+    "Rayleigh",
+    "ReductionReport",
+    "TuningResult",
+    "from_rpm",
+    "parse_damping",
+    "reduction_error",
+    "rpm",
+    "statespace_family",
+    "to_rpm",
+    "to_statespace",
+    "tune",
 ]

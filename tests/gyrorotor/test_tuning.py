@@ -1,0 +1,144 @@
+"""Resonator tuning (gyrorotor.tuning): mode matching, splits, critical-speed margins."""
+
+from __future__ import annotations
+
+import pickle
+import warnings
+from dataclasses import asdict
+
+import numpy as np
+import pytest
+
+from gyrorotor import ASYMMETRIC, SYMMETRIC, BeamTipBody, PhysicalityWarning
+from gyrorotor.modes import critical_speeds
+from gyrorotor.tuning import (
+    CriticalSpeedMargin,
+    FrequencySplit,
+    ModeFrequency,
+    ModeMatch,
+    tune,
+)
+
+N = 10  # basis functions: the first pair is converged to < 1e-6 at n = 10 (Sec. 2.3)
+
+
+def pair(params: BeamTipBody, speed: float = 0.0, k: int = 1) -> np.ndarray:
+    from gyrorotor import discretise
+
+    lam = discretise(params, n=N).eigenvalues(speed)
+    w = np.sort(lam.imag[lam.imag > 0])
+    return w[2 * k - 2 : 2 * k]
+
+
+def revalidate(params: BeamTipBody) -> BeamTipBody:
+    fields = {k: v for k, v in asdict(params).items() if k != "scales"}
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PhysicalityWarning)
+        return BeamTipBody(**fields)
+
+
+@pytest.mark.parametrize(
+    ("vary", "bounds"),
+    [(["alpha"], None), (["alpha", "eta"], {"eta": (0.1, 1.0)})],
+)
+def test_mode_matching_at_rest(vary, bounds):
+    result = tune(ASYMMETRIC, ModeMatch(speed=0.0), vary=vary, bounds=bounds, n=N)
+    assert result.success, result.report()
+    w = pair(result.params)
+    assert abs(w[1] - w[0]) / w.mean() < 1e-6
+    assert revalidate(result.params) == result.params
+    for name, value in zip(result.vary, result.values, strict=True):
+        assert getattr(result.params, name) == value
+
+
+def test_tip_body_alone_needs_unphysical_inertia():
+    """Issue 6: matching with nu11 alone needs nu11 near 0.17, fifty times the original,
+    which no rigid body has (triangle inequality), so the tuned parameters warn."""
+    with pytest.warns(PhysicalityWarning, match="triangle inequality"):
+        result = tune(ASYMMETRIC, ModeMatch(), vary=["nu11"], bounds={"nu11": (0.0, 0.5)}, n=N)
+    assert result.success
+    assert result.params.nu11 == pytest.approx(0.17, abs=0.01)
+    assert 45 < result.params.nu11 / ASYMMETRIC.nu11 < 60
+
+
+def test_frequency_split_and_frequency_value():
+    result = tune(ASYMMETRIC, [FrequencySplit(0.05), ModeFrequency(2.0, mode=1)],
+                  vary=["alpha", "eta"], n=N)
+    assert result.success, result.report()
+    w = pair(result.params)
+    assert w[1] - w[0] == pytest.approx(0.05, rel=1e-6)
+    assert w[0] == pytest.approx(2.0, rel=1e-6)
+
+
+def test_forward_backward_split_of_spinning_symmetric_system():
+    """Symmetric system at W = 1: the forward/backward split (about 2 W) set by the tip mass."""
+    before = pair(SYMMETRIC, 1.0)
+    goal = before[1] - before[0] + 0.004
+    result = tune(SYMMETRIC, FrequencySplit(goal, speed=1.0), vary=["eta"], n=N)
+    assert result.success, result.report()
+    w = pair(result.params, 1.0)
+    assert w[1] - w[0] == pytest.approx(goal, rel=1e-6)
+    assert result.params.eta > SYMMETRIC.eta
+
+
+def test_critical_speed_margin():
+    wc0 = critical_speeds(ASYMMETRIC, n=N)[0]
+    result = tune(ASYMMETRIC, CriticalSpeedMargin(1.2 * wc0), vary=["eta"], n=N)
+    assert result.success, result.report()
+    assert critical_speeds(result.params, n=N)[0] >= 1.2 * wc0 * (1 - 1e-9)
+    assert result.params.eta < ASYMMETRIC.eta  # a lighter tip body raises the critical speed
+
+
+def test_result_report_plot_and_pickle():
+    result = tune(ASYMMETRIC, ModeMatch(), vary=["alpha"], n=N)
+    assert "alpha: 1.486 ->" in result.report()
+    ax = result.plot()
+    assert ax.get_xlabel().startswith("spin speed")
+    again = pickle.loads(pickle.dumps(result))
+    assert again.params == result.params and again.achieved == result.achieved
+
+
+def test_impossible_target_reports_failure():
+    # nu33 alone cannot match the pair at rest: nu33 does not enter the W = 0 problem
+    result = tune(ASYMMETRIC, ModeMatch(), vary=["nu33"], n=6)
+    assert not result.success
+    assert "FAILED" in result.report()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "error", "match"),
+    [
+        ({"vary": ["beta"]}, ValueError, "vary='beta' is unknown.*valid names"),
+        ({"vary": ["scales"]}, ValueError, "unknown"),
+        ({"vary": []}, ValueError, "non-empty"),
+        ({"vary": "alpha"}, ValueError, "non-empty list"),
+        ({"vary": ["alpha", "alpha"]}, ValueError, "duplicates"),
+        ({"bounds": {"alpha": (2.0, 3.0)}}, ValueError, r"bounds\['alpha'\]"),
+        ({"bounds": {"eta": (0.0, 1.0)}}, ValueError, "not in vary"),
+        ({"target": "match"}, TypeError, "target="),
+        ({"target": []}, TypeError, "target="),
+        ({"tolerance": 0.0}, ValueError, "tolerance=0.0"),
+        ({"n": 0}, ValueError, "n=0"),
+        ({"start": {"alpha": 1.0}}, TypeError, "start must be"),
+    ],
+)
+def test_tune_bad_input(kwargs, error, match):
+    args = {"start": ASYMMETRIC, "target": ModeMatch(), "vary": ["alpha"], "n": 4, **kwargs}
+    with pytest.raises(error, match=match):
+        tune(**args)
+
+
+@pytest.mark.parametrize(
+    ("make", "match"),
+    [
+        (lambda: ModeMatch(speed=-1.0), "speed=-1.0"),
+        (lambda: ModeMatch(pair=0), "pair=0"),
+        (lambda: FrequencySplit(-0.1), "split=-0.1"),
+        (lambda: ModeFrequency(0.0), "frequency=0.0"),
+        (lambda: CriticalSpeedMargin(float("nan")), "minimum=nan"),
+        (lambda: CriticalSpeedMargin(2.0, index=0), "index=0"),
+    ],
+)
+def test_target_bad_input(make, match):
+    with pytest.raises(ValueError, match=match):
+        make()
