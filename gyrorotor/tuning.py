@@ -27,6 +27,7 @@ import numbers
 import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, fields, is_dataclass, replace
+from typing import Literal
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -107,6 +108,9 @@ class FrequencySplit:
 class ModeFrequency:
     """Frequency number ``mode`` (1-based, ascending) equal to ``frequency`` (> 0).
 
+    ``units="hz"`` gives ``frequency`` in Hz (needs ``params.scales``, e.g. a
+    :class:`Design`); ``speed`` stays nondimensional.
+
     Examples
     --------
     >>> ModeFrequency(2.0, mode=1).describe()
@@ -116,16 +120,20 @@ class ModeFrequency:
     frequency: float
     mode: int = 1
     speed: float = 0.0
+    units: Literal["nondimensional", "hz"] = "nondimensional"
 
     def __post_init__(self) -> None:
         if not check_speed(self.frequency, "frequency") > 0:
             raise ValueError(f"frequency={self.frequency!r} is invalid: must be > 0")
         check_count("mode", self.mode)
         _speed(self.speed)
+        if self.units not in ("nondimensional", "hz"):
+            raise ValueError(f"units={self.units!r} is unknown; valid: 'nondimensional', 'hz'")
 
     def describe(self) -> str:
         """One-line description for reports."""
-        return f"frequency {self.mode} = {self.frequency:g} at W = {self.speed:g}"
+        unit = " Hz" if self.units == "hz" else ""
+        return f"frequency {self.mode} = {self.frequency:g}{unit} at W = {self.speed:g}"
 
 
 @dataclass(frozen=True)
@@ -231,7 +239,14 @@ def _achieved(target: Target, params: BeamTipBody, n: int, method: Method) -> fl
         return float(wc[target.index - 1]) if wc.size >= target.index else math.inf
     w = _frequencies(params, target.speed, n, method)
     if isinstance(target, ModeFrequency):
-        return float(w[target.mode - 1])
+        if target.units == "nondimensional":
+            return float(w[target.mode - 1])
+        if params.scales is None:
+            raise ValueError(
+                "ModeFrequency(units='hz') needs params.scales: tune a Design, or parameters "
+                "from BeamTipBody.from_geometry(...)"
+            )
+        return float(w[target.mode - 1] * params.scales.frequency / (2 * math.pi))
     a, b = w[2 * target.pair - 2], w[2 * target.pair - 1]
     return float(b - a)
 

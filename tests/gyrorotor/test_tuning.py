@@ -142,3 +142,49 @@ def test_tune_bad_input(kwargs, error, match):
 def test_target_bad_input(make, match):
     with pytest.raises(ValueError, match=match):
         make()
+
+
+def asymmetric_design():
+    from gyrorotor.geometry import Material, Prism, RectangularTube
+    from gyrorotor.tuning import Design
+
+    # Table 2.1 (ERRATA.md): tube 10 (E1) x 12.5 (E2) mm outside, 6 x 8.5 mm inside;
+    # body 10 (axial) x 15 (E1) x 20 (E2) mm; aluminium, L = 80 mm
+    return Design(
+        RectangularTube(10e-3, 12.5e-3, 6e-3, 8.5e-3), 0.08,
+        Material(68.9e9, 26e9, 2710.0, poisson=0.3), Prism(10e-3, 15e-3, 20e-3, 2710.0),
+    )
+
+
+def test_geometry_tuning_matches_the_first_pair_with_physical_sizes():
+    design = asymmetric_design()
+    assert design.params().alpha == pytest.approx(ASYMMETRIC.alpha, rel=1e-3)
+    f0 = pair(design.params())[0] * design.params().scales.frequency / (2 * np.pi)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", PhysicalityWarning)
+        result = tune(
+            design, [ModeMatch(), ModeFrequency(f0, units="hz")],
+            vary=["section.outer2", "body.size1", "body.size2"],
+            bounds={"section.outer2": (9e-3, 20e-3), "body.size1": (5e-3, 40e-3),
+                    "body.size2": (5e-3, 40e-3)},
+            n=N,
+        )
+    assert result.success, result.report()
+    w = pair(result.params)
+    assert abs(w[1] - w[0]) / w.mean() < 1e-6
+    assert w[0] * result.params.scales.frequency / (2 * np.pi) == pytest.approx(f0, rel=1e-6)
+    assert result.design.section.outer2 == result.values[0]
+    assert revalidate(result.params) == result.params
+
+
+def test_tip_body_alone_cannot_match_within_physical_sizes():
+    result = tune(asymmetric_design(), ModeMatch(), vary=["body.size1", "body.size2"],
+                  bounds={"body.size1": (1e-3, 60e-3), "body.size2": (1e-3, 60e-3)}, n=6)
+    assert not result.success
+
+
+def test_hz_target_needs_scales():
+    with pytest.raises(ValueError, match="needs params.scales"):
+        tune(ASYMMETRIC, ModeFrequency(800.0, units="hz"), vary=["alpha"], n=4)
+    with pytest.raises(ValueError, match="units='rpm' is unknown"):
+        ModeFrequency(1.0, units="rpm")
