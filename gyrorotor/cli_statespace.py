@@ -1,0 +1,182 @@
+"""``gyrorotor statespace``: export the state-space model at one speed.
+
+Example::
+
+    gyrorotor statespace --preset asymmetric --speed 1.5 --inputs F1 \\
+        --outputs u1c,u2c --damping q=1000 --bode out.png --json --npz model.npz
+
+``--json`` prints the poles, the transmission zeros of every input-output
+channel and the DC gains; ``--npz`` saves ``A, B, C, D`` with the signal names.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import pathlib
+import re
+import sys
+from collections.abc import Sequence
+
+import control
+import numpy as np
+
+from .lti import statespace_family
+from .params import ASYMMETRIC, SYMMETRIC
+
+__all__ = ["channel_zeros", "main", "register", "run_statespace", "summary"]
+
+PRESETS = {"symmetric": SYMMETRIC, "asymmetric": ASYMMETRIC}
+
+
+def channel_zeros(sys: control.StateSpace, output: int, input: int) -> np.ndarray:
+    """Finite transmission zeros of one SISO channel, sorted by modulus.
+
+    Zeros beyond ``1e6`` times the largest pole modulus are the numerical
+    images of zeros at infinity and are left out.
+
+    Examples
+    --------
+    >>> from gyrorotor import SYMMETRIC
+    >>> from gyrorotor.lti import to_statespace
+    >>> sys = to_statespace(SYMMETRIC, 0.0, n=6, inputs="F1", outputs="u1c")
+    >>> bool(np.all(np.abs(channel_zeros(sys, 0, 0).real) < 1e-6))
+    True
+    """
+    z = np.asarray(sys[output, input].zeros(), dtype=complex)
+    limit = 1e6 * max(1.0, float(np.max(np.abs(sys.poles()))))
+    z = z[np.isfinite(z) & (np.abs(z) < limit)]
+    return z[np.argsort(np.abs(z), kind="stable")]
+
+
+def _number(x: float) -> float | str:
+    return float(x) if math.isfinite(x) else ("inf" if x > 0 else "-inf" if x < 0 else "nan")
+
+
+def summary(sys: control.StateSpace) -> dict:
+    """JSON-ready poles, channel zeros and DC gains of ``sys``.
+
+    Examples
+    --------
+    >>> from gyrorotor import SYMMETRIC
+    >>> from gyrorotor.lti import to_statespace
+    >>> s = summary(to_statespace(SYMMETRIC, 0.0, n=6, inputs="F1", outputs="u1c"))
+    >>> sorted(s)
+    ['dc_gain', 'inputs', 'name', 'outputs', 'poles', 'zeros']
+    """
+    poles = sys.poles()
+    poles = poles[np.lexsort((poles.real, poles.imag))]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        try:
+            gains = np.atleast_2d(sys.dcgain()).reshape(sys.noutputs, sys.ninputs)
+        except np.linalg.LinAlgError:
+            gains = np.full((sys.noutputs, sys.ninputs), np.inf)
+    zeros = {}
+    for i, out in enumerate(sys.output_labels):
+        for j, inp in enumerate(sys.input_labels):
+            zeros[f"{inp}->{out}"] = [[_number(z.real), _number(z.imag)]
+                                      for z in channel_zeros(sys, i, j)]
+    return {
+        "name": sys.name,
+        "inputs": list(sys.input_labels),
+        "outputs": list(sys.output_labels),
+        "poles": [[_number(p.real), _number(p.imag)] for p in poles],
+        "zeros": zeros,
+        "dc_gain": {
+            f"{inp}->{out}": _number(float(np.real(gains[i, j])))
+            for i, out in enumerate(sys.output_labels)
+            for j, inp in enumerate(sys.input_labels)
+        },
+    }
+
+
+def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add the ``statespace`` subcommand to a ``gyrorotor`` parser.
+
+    Examples
+    --------
+    >>> import argparse
+    >>> parser = argparse.ArgumentParser(prog="gyrorotor")
+    >>> _ = register(parser.add_subparsers(dest="command"))
+    >>> parser.parse_args(["statespace", "--speed", "1.5"]).speed
+    1.5
+    """
+    p = subparsers.add_parser(
+        "statespace",
+        help="export the python-control state-space model at one speed",
+        description=__doc__.splitlines()[0],
+    )
+    p.add_argument("--preset", choices=sorted(PRESETS), default="asymmetric",
+                   help="parameter set of Sec. 2.3 (default: asymmetric)")
+    p.add_argument("--speed", type=float, default=0.0,
+                   help="nondimensional spin speed W (default 0)")
+    p.add_argument("--n", type=int, default=25, help="Galerkin basis functions per field")
+    p.add_argument("--method", choices=("galerkin", "fem"), default="galerkin",
+                   help="discretisation (default galerkin)")
+    p.add_argument("--elements", type=int, default=60, help="finite elements (method fem)")
+    p.add_argument("--inputs", default="F1,F2",
+                   help="comma-separated loads: F1, F2, T1, T2, F1@x, ... (default F1,F2)")
+    p.add_argument("--outputs", default="u1c,u2c",
+                   help="comma-separated outputs: u1c, u2c, Theta1, Theta2, u1@x, u2c_dot, ...")
+    p.add_argument("--damping", default="none",
+                   help="rotating-frame damping: none, q=Q, zeta=Z or rayleigh=A,B")
+    p.add_argument("--modes", type=int, default=None,
+                   help="reduce to the first MODES non-spinning modes")
+    p.add_argument("--bode", metavar="PNG", default=None, help="save a Bode plot")
+    p.add_argument("--json", action="store_true",
+                   help="print poles, channel zeros and DC gains as JSON")
+    p.add_argument("--npz", metavar="FILE", default=None,
+                   help="save A, B, C, D and the signal names")
+    p.set_defaults(func=run_statespace)
+    return p
+
+
+def run_statespace(args: argparse.Namespace) -> int:
+    """Run the ``statespace`` subcommand with parsed ``args``; returns the exit code."""
+    (sys_,) = statespace_family(
+        PRESETS[args.preset], [args.speed], n=args.n, inputs=args.inputs, outputs=args.outputs,
+        damping=args.damping, modes=args.modes, method=args.method, elements=args.elements,
+    )
+    if args.npz:
+        np.savez(
+            args.npz, A=sys_.A, B=sys_.B, C=sys_.C, D=sys_.D,
+            inputs=np.array(sys_.input_labels), outputs=np.array(sys_.output_labels),
+            states=np.array(sys_.state_labels), speed=np.array(args.speed),
+        )
+    if args.bode:
+        import matplotlib.pyplot as plt
+
+        poles = np.abs(sys_.poles())
+        top = max(10.0, 3.0 * float(np.sort(poles)[min(7, poles.size - 1)]))
+        omega = np.logspace(-2, math.log10(top), 2000)
+        cplt = control.bode_plot(
+            sys_, omega, wrap_phase=True, title=f"Bode: {args.preset}, W = {args.speed:g}"
+        )
+        for ax in np.ravel(cplt.axes)[-sys_.ninputs:]:
+            ax.set_xlabel("frequency (nondimensional)")
+        cplt.figure.savefig(pathlib.Path(args.bode), dpi=120, bbox_inches="tight")
+        plt.close(cplt.figure)
+    if args.json:
+        text = json.dumps(summary(sys_), indent=1)
+        # one line per [re, im] pair
+        print(re.sub(r"\[\s+([^\[\]]*?)\s+\]", lambda m: "[" + " ".join(m[1].split()) + "]", text))
+    elif not args.bode and not args.npz:
+        print(sys_)
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Stand-alone entry point: ``python -m gyrorotor.cli_statespace statespace ...``."""
+    parser = argparse.ArgumentParser(prog="gyrorotor")
+    register(parser.add_subparsers(dest="command", required=True))
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ValueError, TypeError) as exc:
+        print(f"gyrorotor statespace: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
