@@ -16,8 +16,9 @@ import time
 
 import control
 import numpy as np
+import scipy.linalg as sla
 
-from gyrorotor import ASYMMETRIC
+from gyrorotor import ASYMMETRIC, critical_speeds, discretise
 from gyrorotor.lti import statespace_family, to_statespace
 from gyrorotor.lti_reduction import reduction_error
 
@@ -61,9 +62,14 @@ def main() -> None:
           f" max pole error {report.max_error:.2e} relative ({report.max_absolute:.2e} absolute);"
           f" lowest 4 poles {low.max_error:.2e} relative")
     below = report.relative[grid <= 30.0].max()
-    print(f"  ... for W <= 30 (away from the critical speed 36.80): {below:.2e} relative;"
-          " the error peaks where a pole passes through zero, because the reduced model's"
-          " critical speeds are upper bounds (m = 12: 36.88 instead of 36.80)")
+    model = discretise(ASYMMETRIC, n=25)
+    w2, phi = sla.eigh(model.K, model.M, subset_by_index=[0, 11])
+    sigma = sla.eigh(phi.T @ model.C @ phi, np.diag(w2), eigvals_only=True)
+    reduced_wc = np.sort(1 / np.sqrt(sigma[sigma > 0]))[:6]
+    full_wc = critical_speeds(model)[:6]
+    print(f"  ... for W <= 30: {below:.2e} relative.  The error peaks where a pole passes"
+          " through zero: the reduced critical speeds are upper bounds,"
+          f" {np.round(reduced_wc, 3).tolist()} vs full {np.round(full_wc, 3).tolist()}")
 
 
 if __name__ == "__main__":
