@@ -1,0 +1,298 @@
+"""Frequency responses and root loci of exported models, as plottable results.
+
+python-control does the numerics (:func:`control.frequency_response`,
+:func:`control.root_locus_map`); the results here are frozen dataclasses
+holding the numbers, with a ``.plot()`` drawn in the dissertation's locus
+style (Fig. 2.12(b): circles at the start, crosses at the end, stable
+branches blue, unstable red, arrows in the direction of increasing gain).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import control
+import matplotlib.pyplot as plt
+import numpy as np
+
+__all__ = [
+    "ChannelResponse",
+    "RootLocus",
+    "channel_response",
+    "channel_response_plot",
+    "root_locus",
+    "root_locus_plot",
+]
+
+STABLE, UNSTABLE = "tab:blue", "tab:red"
+
+
+@dataclass(frozen=True)
+class ChannelResponse:
+    """Magnitude and phase of one input to several outputs, for several systems.
+
+    Attributes
+    ----------
+    omega : ndarray, shape (f,)
+        Frequencies (nondimensional, or rad/s for SI models).
+    labels : tuple of str
+        One legend label per system.
+    input : str
+        Input name.
+    outputs : tuple of str
+        Output names.
+    magnitude, phase : ndarray, shape (s, o, f)
+        ``|H|`` and unwrapped phase in degrees.
+    frequency_unit, gain_unit : str
+        Axis annotations.
+    """
+
+    omega: np.ndarray
+    labels: tuple[str, ...]
+    input: str
+    outputs: tuple[str, ...]
+    magnitude: np.ndarray
+    phase: np.ndarray
+    frequency_unit: str
+    gain_unit: str
+
+    @property
+    def peak(self) -> np.ndarray:
+        """Largest magnitude per system and output, shape (s, o)."""
+        return self.magnitude.max(axis=-1)
+
+    def plot(self, ax: Sequence[plt.Axes] | None = None) -> np.ndarray:
+        """Bode magnitude (top) and phase (bottom) per output; see :func:`channel_response_plot`."""
+        return channel_response_plot(self, ax=ax)
+
+
+def channel_response(
+    systems: Sequence[control.StateSpace],
+    omega: np.ndarray,
+    input: str,
+    outputs: Sequence[str],
+    labels: Sequence[str] | None = None,
+    frequency_unit: str = "nondimensional",
+    gain_unit: str = "nondimensional",
+) -> ChannelResponse:
+    """Frequency response of ``input`` to ``outputs`` for each system.
+
+    Parameters
+    ----------
+    systems : sequence of control.StateSpace
+        Systems with the named signals (e.g. a :func:`statespace_family`).
+    omega : array_like
+        Frequencies, > 0.
+    input : str
+        Exported input name.
+    outputs : sequence of str
+        Exported output names.
+    labels : sequence of str, optional
+        Legend labels (default: the system names).
+    frequency_unit, gain_unit : str
+        Axis annotations.
+
+    Returns
+    -------
+    ChannelResponse
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gyrorotor import SYMMETRIC
+    >>> from gyrorotor.lti import statespace_family
+    >>> fam = statespace_family(SYMMETRIC, [0.5], n=6, inputs="F1", outputs="u1c,u2c")
+    >>> r = channel_response(fam, np.logspace(-1, 1, 50), "F1", ["u1c", "u2c"])
+    >>> r.magnitude.shape
+    (1, 2, 50)
+    """
+    w = np.asarray(omega, dtype=float)
+    if w.ndim != 1 or w.size == 0 or np.any(~np.isfinite(w)) or np.any(w <= 0):
+        raise ValueError("omega is invalid: give a 1-D array of finite frequencies > 0")
+    mags, phases = [], []
+    for sys in systems:
+        if input not in sys.input_labels:
+            raise ValueError(f"input {input!r} is not in the system; valid: {sys.input_labels}")
+        missing = [o for o in outputs if o not in sys.output_labels]
+        if missing:
+            raise ValueError(f"outputs {missing} are not in the system; valid: {sys.output_labels}")
+        j = sys.input_labels.index(input)
+        rows = [sys.output_labels.index(o) for o in outputs]
+        h = control.frequency_response(sys, w).frdata[rows, j, :]
+        mags.append(np.abs(h))
+        phases.append(np.degrees(np.unwrap(np.angle(h), axis=-1)))
+    return ChannelResponse(
+        omega=w,
+        labels=tuple(labels) if labels is not None else tuple(s.name for s in systems),
+        input=input,
+        outputs=tuple(outputs),
+        magnitude=np.array(mags),
+        phase=np.array(phases),
+        frequency_unit=frequency_unit,
+        gain_unit=gain_unit,
+    )
+
+
+def channel_response_plot(
+    response: ChannelResponse, ax: Sequence[plt.Axes] | None = None
+) -> np.ndarray:
+    """Draw magnitude and phase of each output (one column per output).
+
+    ``ax`` is an array of shape (2, outputs) or None (new figure).  Returns
+    the axes array.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gyrorotor import SYMMETRIC
+    >>> from gyrorotor.lti import statespace_family
+    >>> fam = statespace_family(SYMMETRIC, [0.5], n=6, inputs="F1", outputs="u1c")
+    >>> axes = channel_response(fam, np.logspace(-1, 1, 50), "F1", ["u1c"]).plot()
+    >>> axes.shape
+    (2, 1)
+    """
+    n = len(response.outputs)
+    if ax is None:
+        _, axes = plt.subplots(2, n, figsize=(4.5 * n, 5.5), sharex=True, squeeze=False)
+    else:
+        axes = np.asarray(ax, dtype=object).reshape(2, n)
+    for k, out in enumerate(response.outputs):
+        for s, label in enumerate(response.labels):
+            mag = np.where(response.magnitude[s, k] > 0, response.magnitude[s, k], np.nan)
+            axes[0, k].loglog(response.omega, mag, label=label)
+            axes[1, k].semilogx(response.omega, response.phase[s, k], label=label)
+        axes[0, k].set_title(f"{response.input} -> {out}")
+        axes[0, k].set_ylabel(f"|H| ({response.gain_unit})")
+        axes[1, k].set_ylabel("phase (deg)")
+        axes[1, k].set_xlabel(f"frequency ({response.frequency_unit})")
+        for a in axes[:, k]:
+            a.grid(True, which="both", alpha=0.3)
+    axes[0, 0].legend(fontsize="small")
+    return axes
+
+
+@dataclass(frozen=True)
+class RootLocus:
+    """Closed-loop poles of ``u = -k y`` on one SISO channel versus the gain ``k``.
+
+    Attributes
+    ----------
+    gains : ndarray, shape (g,)
+        Feedback gains, ascending.
+    loci : ndarray, shape (g, n)
+        Closed-loop poles at each gain (columns follow continuous branches).
+    zeros : ndarray
+        Open-loop channel zeros (where branches end as k -> inf).
+    input, output : str
+        The channel ``output -> input`` that is fed back.
+    name : str
+        System name.
+    """
+
+    gains: np.ndarray
+    loci: np.ndarray
+    zeros: np.ndarray
+    input: str
+    output: str
+    name: str
+
+    @property
+    def poles(self) -> np.ndarray:
+        """Open-loop poles (first row of ``loci``)."""
+        return self.loci[0]
+
+    @property
+    def max_real(self) -> np.ndarray:
+        """Largest real part of the closed-loop poles at each gain."""
+        return self.loci.real.max(axis=1)
+
+    def plot(self, ax: plt.Axes | None = None) -> plt.Axes:
+        """Draw the locus; see :func:`root_locus_plot`."""
+        return root_locus_plot(self, ax=ax)
+
+
+def root_locus(
+    sys: control.StateSpace, gains: np.ndarray, input: str, output: str
+) -> RootLocus:
+    """Root locus of negative feedback ``input = -k * output`` (python-control).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        Exported system.
+    gains : array_like
+        Gains ``k >= 0``, ascending, starting at 0.
+    input, output : str
+        Exported signal names of the channel.
+
+    Returns
+    -------
+    RootLocus
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gyrorotor import ASYMMETRIC
+    >>> from gyrorotor.lti import to_statespace
+    >>> sys = to_statespace(ASYMMETRIC, 1.5, n=6, inputs="F2", outputs="u2c_dot", modes=4)
+    >>> rl = root_locus(sys, np.linspace(0, 0.1, 5), "F2", "u2c_dot")
+    >>> bool(rl.max_real[-1] < rl.max_real[0])
+    True
+    """
+    k = np.asarray(gains, dtype=float)
+    if k.ndim != 1 or k.size < 2 or np.any(np.diff(k) <= 0) or k[0] != 0 or np.any(~np.isfinite(k)):
+        raise ValueError("gains are invalid: give an ascending 1-D array of finite gains from 0")
+    if input not in sys.input_labels:
+        raise ValueError(f"input {input!r} is not in the system; valid: {sys.input_labels}")
+    if output not in sys.output_labels:
+        raise ValueError(f"output {output!r} is not in the system; valid: {sys.output_labels}")
+    siso = sys[sys.output_labels.index(output), sys.input_labels.index(input)]
+    data = control.root_locus_map(siso, gains=k)
+    return RootLocus(
+        gains=k,
+        loci=np.asarray(data.loci),
+        zeros=np.asarray(data.zeros),
+        input=input,
+        output=output,
+        name=sys.name,
+    )
+
+
+def root_locus_plot(result: RootLocus, ax: plt.Axes | None = None) -> plt.Axes:
+    """Locus in the complex plane, Fig. 2.12(b) style (start o, end x, arrows).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gyrorotor import ASYMMETRIC
+    >>> from gyrorotor.lti import to_statespace
+    >>> sys = to_statespace(ASYMMETRIC, 1.5, n=6, inputs="F2", outputs="u2c_dot", modes=4)
+    >>> root_locus(sys, np.linspace(0, 0.1, 5), "F2", "u2c_dot").plot().get_xlabel()
+    'Re(lambda)'
+    """
+    if ax is None:
+        _, ax = plt.subplots(figsize=(6, 5))
+    for branch in result.loci.T:
+        unstable = branch.real > 0
+        ax.plot(branch.real, branch.imag, "-", color=UNSTABLE if unstable.any() else STABLE,
+                lw=1.2)
+        mid = len(branch) // 2
+        if len(branch) > 2 and abs(branch[mid + 1] - branch[mid]) > 0:
+            ax.annotate("", xy=(branch[mid + 1].real, branch[mid + 1].imag),
+                        xytext=(branch[mid].real, branch[mid].imag),
+                        arrowprops={"arrowstyle": "->", "color": "0.3"})
+    ax.plot(result.loci[0].real, result.loci[0].imag, "o", mfc="none", color="k",
+            label=f"k = {result.gains[0]:g} (open loop)")
+    ax.plot(result.loci[-1].real, result.loci[-1].imag, "x", color="k",
+            label=f"k = {result.gains[-1]:g}")
+    if result.zeros.size:
+        ax.plot(result.zeros.real, result.zeros.imag, "s", mfc="none", color="0.5", ms=4,
+                label="channel zeros")
+    ax.axvline(0.0, color="0.6", lw=0.8)
+    ax.set_xlabel("Re(lambda)")
+    ax.set_ylabel("Im(lambda)")
+    ax.set_title(f"root locus: {result.input} = -k {result.output}")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    return ax
