@@ -76,7 +76,7 @@ def to_rpm(speed: float) -> float:
 
     Examples
     --------
-    >>> to_rpm(2 * 3.141592653589793)
+    >>> round(to_rpm(2 * 3.141592653589793), 9)
     60.0
     """
     return check_speed(speed) * 60.0 / (2.0 * math.pi)

@@ -217,6 +217,11 @@ def root_locus(
 ) -> RootLocus:
     """Root locus of negative feedback ``input = -k * output`` (python-control).
 
+    :func:`control.root_locus_map` works on the channel's transfer-function
+    polynomials, whose roots lose accuracy for large models (relative errors
+    near 1e-7 on the 48-state n = 6 model, worse for n = 25): use a reduced
+    model (``to_statespace(..., modes=12)``) for root loci.
+
     Parameters
     ----------
     sys : control.StateSpace

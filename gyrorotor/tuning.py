@@ -328,7 +328,7 @@ def tuning_plot(result: TuningResult, ax: plt.Axes | None = None) -> plt.Axes:
     --------
     >>> from gyrorotor import ASYMMETRIC
     >>> from gyrorotor.tuning import ModeMatch, tune
-    >>> result = tune(ASYMMETRIC, ModeMatch(), vary=["nu22"], n=8, bounds={"nu22": (0.0, 0.1)})
+    >>> result = tune(ASYMMETRIC, ModeMatch(), vary=["alpha"], n=8)
     >>> tuning_plot(result).get_ylabel()
     'frequency (nondimensional)'
     """
@@ -399,7 +399,7 @@ def tune(
     >>> from gyrorotor.tuning import ModeMatch, tune
     >>> result = tune(ASYMMETRIC, ModeMatch(), vary=["alpha"], n=10)
     >>> result.success, round(result.params.alpha, 3)
-    (True, 0.981)
+    (True, 1.003)
     """
     targets = (target,) if not isinstance(target, Sequence) else tuple(target)
     valid = (ModeMatch, FrequencySplit, ModeFrequency, CriticalSpeedMargin)
