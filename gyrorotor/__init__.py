@@ -33,6 +33,12 @@ from .modes import Modes, critical_speeds, modes
 from .plotting import modes_plot
 
 # --- end gyrorotor core ---
+# isort: split
+# --- gyrorotor verification (issue 3): closed form, finite elements ---
+from . import closed_form
+from .fem import FEModel, fem
+
+# --- end gyrorotor verification ---
 
 # isort: split
 # --- python-control export and tuning (issue 6) ---
@@ -81,6 +87,10 @@ __all__ = [
     "orbit_ratio",
     "select_modes",
     "shear_energy_ratio",
+    # gyrorotor verification (issue 3)
+    "FEModel",
+    "closed_form",
+    "fem",
     # python-control export and tuning (issue 6)
     "CriticalSpeedMargin",
     "Design",
