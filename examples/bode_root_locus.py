@@ -47,10 +47,9 @@ def main(out: pathlib.Path) -> list[pathlib.Path]:
     locus = root_locus(plant, np.concatenate([[0.0], np.logspace(-4, 0.5, 400)]), "F2",
                        "u2c_dot")
     ax = locus.plot()
-    ax.set_title("asymmetric system at W = 1.5, Q = 1000: F2 = -k du2c/dt (active damping)")
+    ax.set_title("active damping F2 = -k du2c/dt, asymmetric, W = 1.5, Q = 1000")
     ax.set_xlim(-4.0, 0.5)
     ax.set_ylim(-1.0, 17.0)
-    ax.figure.tight_layout()
     rl = out / "lti_root_locus.png"
     ax.figure.savefig(rl, dpi=120)
     plt.close(ax.figure)

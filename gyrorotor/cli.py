@@ -311,6 +311,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--values", type=parse_range, required=True,
                    help="parameter values start:stop:step or list")
     p.set_defaults(func=_cmd_map)
+    from .cli_statespace import register as register_statespace  # issue 6
+
+    register_statespace(sub)
     return parser
 
 

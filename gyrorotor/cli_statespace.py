@@ -6,28 +6,22 @@ Example::
         --outputs u1c,u2c --damping q=1000 --bode out.png --json --npz model.npz
 
 ``--json`` prints the poles, the transmission zeros of every input-output
-channel and the DC gains; ``--npz`` saves ``A, B, C, D`` with the signal names.
+channel and the DC gains (``--csv``: DC gains and zeros per channel, ``--out
+FILE`` writes to FILE); ``--npz`` saves ``A, B, C, D`` with the signal names.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import pathlib
-import re
-import sys
-from collections.abc import Sequence
 
 import control
 import numpy as np
 
 from .lti import statespace_family
-from .params import ASYMMETRIC, SYMMETRIC
 
-__all__ = ["channel_zeros", "main", "register", "run_statespace", "summary"]
-
-PRESETS = {"symmetric": SYMMETRIC, "asymmetric": ASYMMETRIC}
+__all__ = ["channel_zeros", "register", "run_statespace", "summary"]
 
 
 def channel_zeros(sys: control.StateSpace, output: int, input: int) -> np.ndarray:
@@ -50,8 +44,9 @@ def channel_zeros(sys: control.StateSpace, output: int, input: int) -> np.ndarra
     return z[np.argsort(np.abs(z), kind="stable")]
 
 
-def _number(x: float) -> float | str:
-    return float(x) if math.isfinite(x) else ("inf" if x > 0 else "-inf" if x < 0 else "nan")
+def _number(x: float) -> float | None:
+    """JSON-safe float: non-finite values (DC gain at a critical speed) become None."""
+    return float(x) if math.isfinite(x) else None
 
 
 def summary(sys: control.StateSpace) -> dict:
@@ -92,29 +87,28 @@ def summary(sys: control.StateSpace) -> dict:
 
 
 def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    """Add the ``statespace`` subcommand to a ``gyrorotor`` parser.
+    """Add the ``statespace`` subcommand to the ``gyrorotor`` parser.
+
+    Called by :func:`gyrorotor.cli.build_parser`; reuses its parent parsers
+    :func:`~gyrorotor.cli.model_options` (``--preset``, ``--set``, ``--n``,
+    ``--method``, ``--elements``) and :func:`~gyrorotor.cli.output_options`
+    (``--json``/``--csv``, ``--out``, ``--plot``; ``--plot`` is an alias of ``--bode``).
 
     Examples
     --------
-    >>> import argparse
-    >>> parser = argparse.ArgumentParser(prog="gyrorotor")
-    >>> _ = register(parser.add_subparsers(dest="command"))
-    >>> parser.parse_args(["statespace", "--speed", "1.5"]).speed
+    >>> from gyrorotor.cli import build_parser
+    >>> build_parser().parse_args(["statespace", "--speed", "1.5"]).speed
     1.5
     """
+    from .cli import model_options, output_options
+
     p = subparsers.add_parser(
-        "statespace",
-        help="export the python-control state-space model at one speed",
+        "statespace", parents=[model_options(), output_options()],
+        help="python-control state-space model at one speed (poles, zeros, DC gains)",
         description=__doc__.splitlines()[0],
     )
-    p.add_argument("--preset", choices=sorted(PRESETS), default="asymmetric",
-                   help="parameter set of Sec. 2.3 (default: asymmetric)")
     p.add_argument("--speed", type=float, default=0.0,
                    help="nondimensional spin speed W (default 0)")
-    p.add_argument("--n", type=int, default=25, help="Galerkin basis functions per field")
-    p.add_argument("--method", choices=("galerkin", "fem"), default="galerkin",
-                   help="discretisation (default galerkin)")
-    p.add_argument("--elements", type=int, default=60, help="finite elements (method fem)")
     p.add_argument("--inputs", default="F1,F2",
                    help="comma-separated loads: F1, F2, T1, T2, F1@x, ... (default F1,F2)")
     p.add_argument("--outputs", default="u1c,u2c",
@@ -124,18 +118,32 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--modes", type=int, default=None,
                    help="reduce to the first MODES non-spinning modes")
     p.add_argument("--bode", metavar="PNG", default=None, help="save a Bode plot")
-    p.add_argument("--json", action="store_true",
-                   help="print poles, channel zeros and DC gains as JSON")
     p.add_argument("--npz", metavar="FILE", default=None,
                    help="save A, B, C, D and the signal names")
     p.set_defaults(func=run_statespace)
     return p
 
 
-def run_statespace(args: argparse.Namespace) -> int:
-    """Run the ``statespace`` subcommand with parsed ``args``; returns the exit code."""
+def _bode(sys_: control.StateSpace, title: str, path: str) -> None:
+    import matplotlib.pyplot as plt
+
+    poles = np.sort(np.abs(sys_.poles()))
+    top = max(10.0, 3.0 * float(poles[min(7, poles.size - 1)]))
+    omega = np.logspace(-2, math.log10(top), 2000)
+    cplt = control.bode_plot(sys_, omega, wrap_phase=True, title=title)
+    for ax in np.ravel(cplt.axes)[-sys_.ninputs:]:
+        ax.set_xlabel("frequency (nondimensional)")
+    cplt.figure.savefig(pathlib.Path(path), dpi=120, bbox_inches="tight")
+    plt.close(cplt.figure)
+
+
+def run_statespace(args: argparse.Namespace) -> None:
+    """Run the ``statespace`` subcommand with parsed ``args`` (errors raise ValueError)."""
+    from .cli import _emit, parameters_from_args
+
+    params = parameters_from_args(args)
     (sys_,) = statespace_family(
-        PRESETS[args.preset], [args.speed], n=args.n, inputs=args.inputs, outputs=args.outputs,
+        params, [args.speed], n=args.n, inputs=args.inputs, outputs=args.outputs,
         damping=args.damping, modes=args.modes, method=args.method, elements=args.elements,
     )
     if args.npz:
@@ -144,39 +152,18 @@ def run_statespace(args: argparse.Namespace) -> int:
             inputs=np.array(sys_.input_labels), outputs=np.array(sys_.output_labels),
             states=np.array(sys_.state_labels), speed=np.array(args.speed),
         )
-    if args.bode:
-        import matplotlib.pyplot as plt
-
-        poles = np.abs(sys_.poles())
-        top = max(10.0, 3.0 * float(np.sort(poles)[min(7, poles.size - 1)]))
-        omega = np.logspace(-2, math.log10(top), 2000)
-        cplt = control.bode_plot(
-            sys_, omega, wrap_phase=True, title=f"Bode: {args.preset}, W = {args.speed:g}"
-        )
-        for ax in np.ravel(cplt.axes)[-sys_.ninputs:]:
-            ax.set_xlabel("frequency (nondimensional)")
-        cplt.figure.savefig(pathlib.Path(args.bode), dpi=120, bbox_inches="tight")
-        plt.close(cplt.figure)
-    if args.json:
-        text = json.dumps(summary(sys_), indent=1)
-        # one line per [re, im] pair
-        print(re.sub(r"\[\s+([^\[\]]*?)\s+\]", lambda m: "[" + " ".join(m[1].split()) + "]", text))
-    elif not args.bode and not args.npz:
-        print(sys_)
-    return 0
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Stand-alone entry point: ``python -m gyrorotor.cli_statespace statespace ...``."""
-    parser = argparse.ArgumentParser(prog="gyrorotor")
-    register(parser.add_subparsers(dest="command", required=True))
-    args = parser.parse_args(argv)
-    try:
-        return args.func(args)
-    except (ValueError, TypeError) as exc:
-        print(f"gyrorotor statespace: error: {exc}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+    for path in {args.bode, args.plot} - {None}:
+        _bode(sys_, f"Bode: {args.preset}, W = {args.speed:g}", path)
+    data = summary(sys_)
+    data["speed"] = args.speed
+    rows = [["channel", "dc_gain", "zeros"]] + [
+        [ch, "inf" if g is None else f"{g:.10g}",
+         " ".join(f"{complex(*z):.8g}" for z in data["zeros"][ch])]
+        for ch, g in data["dc_gain"].items()
+    ]
+    lines = [f"{sys_.name}: {sys_.nstates} states"]
+    lines += [f"DC gain {ch}: {g}" for ch, g in data["dc_gain"].items()]
+    lines += ["poles (lowest 12 by |Im|):"]
+    poles = sorted((complex(*p) for p in data["poles"]), key=lambda z: (abs(z.imag), z.imag))
+    lines += [f"  {z.real:+.6e} {z.imag:+.6f}j" for z in poles[:12]]
+    _emit(args, data, rows, "\n".join(lines) + "\n")

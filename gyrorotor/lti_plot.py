@@ -25,8 +25,6 @@ __all__ = [
     "root_locus_plot",
 ]
 
-STABLE, UNSTABLE = "tab:blue", "tab:red"
-
 
 @dataclass(frozen=True)
 class ChannelResponse:
@@ -264,8 +262,21 @@ def root_locus(
     )
 
 
+def _state(z: np.ndarray) -> np.ndarray:
+    """'stable', 'divergence' (real, Re > 0) or 'flutter' (complex, Re > 0) per pole."""
+    tol = 1e-9 * np.maximum(np.abs(z), 1.0)
+    out = np.full(z.shape, "stable", dtype=object)
+    growing = z.real > tol
+    out[growing & (np.abs(z.imag) <= tol)] = "divergence"
+    out[growing & (np.abs(z.imag) > tol)] = "flutter"
+    return out
+
+
 def root_locus_plot(result: RootLocus, ax: plt.Axes | None = None) -> plt.Axes:
-    """Locus in the complex plane, Fig. 2.12(b) style (start o, end x, arrows).
+    """Locus in the complex plane, in the look of the speed loci
+    (:func:`gyrorotor.plotting.locus_plot`, Fig. 2.12(b)): circles at the open-loop
+    poles, crosses at the largest gain, arrows towards increasing gain, segments
+    coloured stable / divergence / flutter.
 
     Examples
     --------
@@ -273,31 +284,33 @@ def root_locus_plot(result: RootLocus, ax: plt.Axes | None = None) -> plt.Axes:
     >>> from gyrorotor import ASYMMETRIC
     >>> from gyrorotor.lti import to_statespace
     >>> sys = to_statespace(ASYMMETRIC, 1.5, n=6, inputs="F2", outputs="u2c_dot", modes=4)
-    >>> root_locus(sys, np.linspace(0, 0.1, 5), "F2", "u2c_dot").plot().get_xlabel()
-    'Re(lambda)'
+    >>> root_locus(sys, np.linspace(0, 0.1, 5), "F2", "u2c_dot").plot().get_xlabel()[:3]
+    'Re('
     """
+    from .plotting import _STATE_COLOURS
+
     if ax is None:
-        _, ax = plt.subplots(figsize=(6, 5))
-    for branch in result.loci.T:
-        unstable = branch.real > 0
-        ax.plot(branch.real, branch.imag, "-", color=UNSTABLE if unstable.any() else STABLE,
-                lw=1.2)
-        mid = len(branch) // 2
-        if len(branch) > 2 and abs(branch[mid + 1] - branch[mid]) > 0:
-            ax.annotate("", xy=(branch[mid + 1].real, branch[mid + 1].imag),
-                        xytext=(branch[mid].real, branch[mid].imag),
-                        arrowprops={"arrowstyle": "->", "color": "0.3"})
-    ax.plot(result.loci[0].real, result.loci[0].imag, "o", mfc="none", color="k",
-            label=f"k = {result.gains[0]:g} (open loop)")
-    ax.plot(result.loci[-1].real, result.loci[-1].imag, "x", color="k",
-            label=f"k = {result.gains[-1]:g}")
+        _, ax = plt.subplots(figsize=(6, 5), layout="constrained")
+    states = _state(result.loci)
+    for j in range(result.loci.shape[1]):
+        z = result.loci[:, j]
+        for k in range(z.size - 1):
+            ax.plot(z.real[k : k + 2], z.imag[k : k + 2], color=_STATE_COLOURS[states[k + 1, j]])
+        ax.plot(z.real[0], z.imag[0], "o", mfc="none", color=_STATE_COLOURS[states[0, j]])
+        ax.plot(z.real[-1], z.imag[-1], "x", color=_STATE_COLOURS[states[-1, j]])
+        arc = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(z)))])
+        if z.size > 2 and arc[-1] > 0:
+            k = min(int(np.searchsorted(arc, 0.5 * arc[-1])), z.size - 2)
+            ax.annotate("", xy=(z.real[k + 1], z.imag[k + 1]), xytext=(z.real[k], z.imag[k]),
+                        arrowprops={"arrowstyle": "-|>", "color": "k"})
     if result.zeros.size:
         ax.plot(result.zeros.real, result.zeros.imag, "s", mfc="none", color="0.5", ms=4,
                 label="channel zeros")
+        ax.legend(fontsize="small")
     ax.axvline(0.0, color="0.6", lw=0.8)
-    ax.set_xlabel("Re(lambda)")
-    ax.set_ylabel("Im(lambda)")
-    ax.set_title(f"root locus: {result.input} = -k {result.output}")
+    ax.set_xlabel("Re($\\lambda$) (-)")
+    ax.set_ylabel("Im($\\lambda$) (-)")
+    ax.set_title(f"root locus: {result.input} = -k {result.output}, "
+                 f"k = {result.gains[0]:g} (o) to {result.gains[-1]:g} (x)")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small")
     return ax

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from gyrorotor.cli_statespace import main
+from gyrorotor.cli import main
 from gyrorotor.lti import to_statespace
 from gyrorotor.params import ASYMMETRIC
 
@@ -39,8 +39,31 @@ def test_json_npz_and_bode(tmp_path, capsys):
         (["--inputs", "F9"], "valid input names"),
         (["--damping", "q=-1"], "quality factors must be > 0"),
         (["--modes", "1000"], "modes=1000 is invalid"),
+        (["--set", "eta=-1"], "eta=-1.0 is invalid"),
+        (["--outputs", "u1@2"], "outside [0, 1]"),
     ],
 )
 def test_bad_arguments_exit_with_message(capsys, extra, match):
     assert main([*ARGS, *extra]) == 2
-    assert match in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert err.startswith("gyrorotor: error:") and match in err
+
+
+def test_text_and_csv_output(tmp_path, capsys):
+    assert main([*ARGS, "--set", "nu11=0.004"]) == 0
+    text = capsys.readouterr().out
+    assert "DC gain F1->u1c:" in text and "poles (lowest 12" in text
+    out = tmp_path / "gains.csv"
+    assert main([*ARGS, "--csv", "--out", str(out)]) == 0
+    lines = out.read_text().splitlines()
+    assert lines[0] == "channel,dc_gain,zeros" and lines[1].startswith("F1->u1c,")
+
+
+def test_dc_gain_at_critical_speed_is_null_in_json(capsys):
+    from gyrorotor.modes import critical_speeds
+
+    wc = critical_speeds(ASYMMETRIC, n=8)[0]
+    assert main(["statespace", "--n", "8", "--speed", repr(float(wc)), "--inputs", "F1",
+                 "--outputs", "u1c", "--json"]) == 0
+    gain = json.loads(capsys.readouterr().out)["dc_gain"]["F1->u1c"]
+    assert gain is None or abs(gain) > 1e8

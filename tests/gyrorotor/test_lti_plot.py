@@ -43,7 +43,7 @@ def test_root_locus_velocity_feedback(family):
         np.testing.assert_allclose(np.sort_complex(poles), np.sort_complex(exact), rtol=1e-6)
     assert rl.max_real[-1] < rl.max_real[0]
     ax = rl.plot()
-    assert ax.get_ylabel() == "Im(lambda)"
+    assert ax.get_ylabel() == "Im($\\lambda$) (-)"
     plt.close(ax.figure)
     assert pickle.loads(pickle.dumps(rl)).output == "u2c_dot"
 
