@@ -315,3 +315,14 @@ def test_bad_input_raises(small, kwargs, error, match):
 def test_bad_damping_and_family_input_raises(make, error, match):
     with pytest.raises(error, match=match):
         make()
+
+
+def test_fem_model_exports_the_same_system():
+    """method="fem" (Timoshenko elements) against Galerkin: poles and DC gain agree."""
+    kw = {"inputs": "F1,F2@0.5", "outputs": "u1c,u2_dot@0.5"}
+    fem = to_statespace(ASYMMETRIC, 1.5, method="fem", elements=40, **kw)
+    gal = to_statespace(ASYMMETRIC, 1.5, n=25, **kw)
+    assert fem.input_labels == gal.input_labels and fem.output_labels == gal.output_labels
+    np.testing.assert_allclose(positive_frequencies(fem)[:4], positive_frequencies(gal)[:4],
+                               rtol=1e-5)
+    np.testing.assert_allclose(fem.dcgain()[0, 0], gal.dcgain()[0, 0], rtol=1e-6)
