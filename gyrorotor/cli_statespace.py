@@ -30,6 +30,17 @@ def channel_zeros(sys: control.StateSpace, output: int, input: int) -> np.ndarra
     Zeros beyond ``1e6`` times the largest pole modulus are the numerical
     images of zeros at infinity and are left out.
 
+    Parameters
+    ----------
+    sys : control.StateSpace
+        Exported system.
+    output, input : int
+        Output and input index of the channel.
+
+    Returns
+    -------
+    ndarray of complex
+
     Examples
     --------
     >>> from gyrorotor import SYMMETRIC
@@ -51,6 +62,17 @@ def _number(x: float) -> float | None:
 
 def summary(sys: control.StateSpace) -> dict:
     """JSON-ready poles, channel zeros and DC gains of ``sys``.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        Exported system.
+
+    Returns
+    -------
+    dict
+        ``name``, ``inputs``, ``outputs``, ``poles`` ([re, im] pairs), ``zeros``
+        and ``dc_gain`` per channel ``"input->output"`` (None where infinite).
 
     Examples
     --------
@@ -93,6 +115,16 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     :func:`~gyrorotor.cli.model_options` (``--preset``, ``--set``, ``--n``,
     ``--method``, ``--elements``) and :func:`~gyrorotor.cli.output_options`
     (``--json``/``--csv``, ``--out``, ``--plot``; ``--plot`` is an alias of ``--bode``).
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The ``gyrorotor`` parser's subparsers.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The ``statespace`` parser.
 
     Examples
     --------
@@ -138,7 +170,22 @@ def _bode(sys_: control.StateSpace, title: str, path: str) -> None:
 
 
 def run_statespace(args: argparse.Namespace) -> None:
-    """Run the ``statespace`` subcommand with parsed ``args`` (errors raise ValueError)."""
+    """Run the ``statespace`` subcommand with parsed ``args`` (errors raise ValueError).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed by :func:`gyrorotor.cli.build_parser`.
+
+    Examples
+    --------
+    >>> from gyrorotor.cli import build_parser
+    >>> args = build_parser().parse_args(["statespace", "--n", "4", "--inputs", "F1",
+    ...                                   "--outputs", "u1c", "--csv"])
+    >>> run_statespace(args)  # doctest: +ELLIPSIS
+    channel,dc_gain,zeros
+    F1->u1c,0.41115...,...j ...
+    """
     from .cli import _emit, parameters_from_args
 
     params = parameters_from_args(args)

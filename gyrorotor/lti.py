@@ -60,6 +60,16 @@ DEFAULT_OUTPUTS: tuple[str, ...] = ("u1c", "u2c", "Theta1", "Theta2")
 def rpm(value: float) -> float:
     """Convert a spin speed in revolutions per minute to rad/s.
 
+    Parameters
+    ----------
+    value : float
+        Spin speed in rev/min.
+
+    Returns
+    -------
+    float
+        Spin speed in rad/s.
+
     Examples
     --------
     >>> round(rpm(60.0), 6)
@@ -68,11 +78,34 @@ def rpm(value: float) -> float:
     return check_speed(value, "rpm") * 2.0 * math.pi / 60.0
 
 
-from_rpm = rpm
+def from_rpm(value: float) -> float:
+    """Alias of :func:`rpm`: rev/min to rad/s.
+
+    Parameters
+    ----------
+    value : float
+        Spin speed in rev/min.
+
+    Examples
+    --------
+    >>> from_rpm(30.0) == rpm(30.0)
+    True
+    """
+    return rpm(value)
 
 
 def to_rpm(speed: float) -> float:
     """Convert a spin speed in rad/s to revolutions per minute.
+
+    Parameters
+    ----------
+    speed : float
+        Spin speed in rad/s.
+
+    Returns
+    -------
+    float
+        Spin speed in rev/min.
 
     Examples
     --------

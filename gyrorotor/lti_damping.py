@@ -150,6 +150,15 @@ def parse_damping(text: str) -> Rayleigh | ModalDamping | None:
 
     ``"none"``, ``"q=1000"``, ``"zeta=0.01"`` or ``"rayleigh=A,B"``.
 
+    Parameters
+    ----------
+    text : str
+        The spec (case and spaces ignored).
+
+    Returns
+    -------
+    Rayleigh, ModalDamping or None
+
     Examples
     --------
     >>> parse_damping("q=1000")
@@ -183,6 +192,15 @@ def as_damping(value: object) -> Rayleigh | ModalDamping | None:
     """Accept None, a :class:`Rayleigh`, a :class:`ModalDamping`, a pair
     ``(a, b)`` (Rayleigh) or a string for :func:`parse_damping`.
 
+    Parameters
+    ----------
+    value : object
+        Damping in any accepted form.
+
+    Returns
+    -------
+    Rayleigh, ModalDamping or None
+
     Examples
     --------
     >>> as_damping((0.01, 0.0))
@@ -210,6 +228,20 @@ def damping_matrix(
     ``frequency_scale`` converts SI Rayleigh coefficients (a in 1/s, b in s)
     to nondimensional ones: ``a / f`` and ``b f``.  Modal damping ratios are
     dimensionless and need no conversion.
+
+    Parameters
+    ----------
+    model : Discretisation
+        Discretised system (``M``, ``K``).
+    damping : Rayleigh, ModalDamping or None
+        Damping model (None gives zeros).
+    frequency_scale : float
+        ``params.scales.frequency`` for SI Rayleigh coefficients, else 1.
+
+    Returns
+    -------
+    ndarray, shape (ndof, ndof)
+        Symmetric positive semi-definite ``D``.
 
     Examples
     --------

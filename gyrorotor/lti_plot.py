@@ -140,6 +140,17 @@ def channel_response_plot(
     ``ax`` is an array of shape (2, outputs) or None (new figure).  Returns
     the axes array.
 
+    Parameters
+    ----------
+    response : ChannelResponse
+        Result of :func:`channel_response`.
+    ax : array of Axes, optional
+        Shape (2, outputs); default a new figure.
+
+    Returns
+    -------
+    ndarray of Axes
+
     Examples
     --------
     >>> import numpy as np
@@ -277,6 +288,17 @@ def root_locus_plot(result: RootLocus, ax: plt.Axes | None = None) -> plt.Axes:
     (:func:`gyrorotor.plotting.locus_plot`, Fig. 2.12(b)): circles at the open-loop
     poles, crosses at the largest gain, arrows towards increasing gain, segments
     coloured stable / divergence / flutter.
+
+    Parameters
+    ----------
+    result : RootLocus
+        Result of :func:`root_locus`.
+    ax : Axes, optional
+        Axes to draw on (default: a new figure).
+
+    Returns
+    -------
+    Axes
 
     Examples
     --------

@@ -84,6 +84,17 @@ class ReductionReport:
 def reduction_plot(report: ReductionReport, ax: plt.Axes | None = None) -> plt.Axes:
     """Semilog plot of the largest relative pole error at each speed.
 
+    Parameters
+    ----------
+    report : ReductionReport
+        Result of :func:`reduction_error`.
+    ax : Axes, optional
+        Axes to draw on (default: a new figure).
+
+    Returns
+    -------
+    Axes
+
     Examples
     --------
     >>> from gyrorotor import ASYMMETRIC

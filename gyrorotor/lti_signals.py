@@ -142,6 +142,17 @@ def parse_signal(spec: str, kind: SignalKind) -> Signal:
 
     Raises ``ValueError`` with the list of valid names for anything else.
 
+    Parameters
+    ----------
+    spec : str
+        Signal name as written by the user (``.`` or ``p`` as decimal mark).
+    kind : {"input", "output"}
+        Whether ``spec`` names a load or a measured quantity.
+
+    Returns
+    -------
+    Signal
+
     Examples
     --------
     >>> parse_signal("F1@0.5", "input").name
@@ -175,6 +186,17 @@ def parse_signals(specs: str | Sequence[str], kind: SignalKind) -> tuple[Signal,
 
     Duplicate names raise ``ValueError``.
 
+    Parameters
+    ----------
+    specs : sequence of str or str
+        Signal names, or one comma-separated string.
+    kind : {"input", "output"}
+        Loads or measured quantities.
+
+    Returns
+    -------
+    tuple of Signal
+
     Examples
     --------
     >>> [s.name for s in parse_signals("u1c,u2c", "output")]
@@ -194,6 +216,17 @@ def parse_signals(specs: str | Sequence[str], kind: SignalKind) -> tuple[Signal,
 
 def signal_name(spec: str, kind: SignalKind = "output") -> str:
     """Exported python-control name of a signal spelled by the user.
+
+    Parameters
+    ----------
+    spec : str
+        Signal name as written by the user.
+    kind : {"input", "output"}
+        Loads or measured quantities.
+
+    Returns
+    -------
+    str
 
     Examples
     --------

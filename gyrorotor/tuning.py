@@ -324,6 +324,17 @@ class TuningResult:
 def tuning_plot(result: TuningResult, ax: plt.Axes | None = None) -> plt.Axes:
     """Plot the first four frequencies versus speed before (dashed) and after (solid).
 
+    Parameters
+    ----------
+    result : TuningResult
+        Result of :func:`tune`.
+    ax : Axes, optional
+        Axes to draw on (default: a new figure).
+
+    Returns
+    -------
+    Axes
+
     Examples
     --------
     >>> from gyrorotor import ASYMMETRIC
