@@ -326,3 +326,20 @@ def test_fem_model_exports_the_same_system():
     np.testing.assert_allclose(positive_frequencies(fem)[:4], positive_frequencies(gal)[:4],
                                rtol=1e-5)
     np.testing.assert_allclose(fem.dcgain()[0, 0], gal.dcgain()[0, 0], rtol=1e-6)
+
+
+def test_si_model_from_geometry():
+    """Table 2.1 asymmetric geometry (ERRATA.md): SI poles are f times the nondimensional ones,
+    and the first bending frequency is within 1 % of the 3-D FEM value of Table 4.2 (807.3 Hz)."""
+    from gyrorotor.geometry import Material, Prism, RectangularTube, from_geometry
+
+    params = from_geometry(
+        RectangularTube(10e-3, 12.5e-3, 6e-3, 8.5e-3), 0.08,
+        Material(68.9e9, 26e9, 2710.0, poisson=0.3), Prism(10e-3, 15e-3, 20e-3, 2710.0),
+    )
+    f = params.scales.frequency
+    si = to_statespace(params, rpm(3000.0), n=10, inputs="F1", outputs="u1c", units="si")
+    nd = to_statespace(params, rpm(3000.0) / f, n=10, inputs="F1", outputs="u1c")
+    np.testing.assert_allclose(positive_frequencies(si), f * positive_frequencies(nd), rtol=1e-9)
+    rest = to_statespace(params, 0.0, n=10, inputs="F1", outputs="u1c", units="si")
+    assert positive_frequencies(rest)[0] / (2 * np.pi) == pytest.approx(807.3, rel=0.01)

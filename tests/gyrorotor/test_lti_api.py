@@ -9,6 +9,7 @@ import pytest
 MODULES = [
     importlib.import_module(f"gyrorotor.{name}")
     for name in ("lti", "lti_signals", "lti_damping", "lti_reduction", "lti_plot", "tuning",
+                 "tuning_targets",
                  "cli_statespace")
 ]
 FUNCTIONS = [
