@@ -42,7 +42,7 @@ from .fem import FEModel, fem
 
 # isort: split
 # --- python-control export and tuning (issue 6) ---
-from .lti import from_rpm, rpm, statespace_family, to_rpm, to_statespace
+from .lti import ReducedModelWarning, from_rpm, rpm, statespace_family, to_rpm, to_statespace
 from .lti_damping import ModalDamping, Rayleigh, parse_damping
 from .lti_reduction import ReductionReport, reduction_error
 from .tuning import (
@@ -99,6 +99,7 @@ __all__ = [
     "ModeFrequency",
     "ModeMatch",
     "Rayleigh",
+    "ReducedModelWarning",
     "ReductionReport",
     "TuningResult",
     "from_rpm",

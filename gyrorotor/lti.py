@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import warnings
 from collections.abc import Sequence
 from typing import Literal
 
@@ -44,6 +45,7 @@ from .params import BeamTipBody
 __all__ = [
     "DEFAULT_INPUTS",
     "DEFAULT_OUTPUTS",
+    "ReducedModelWarning",
     "Units",
     "from_rpm",
     "rpm",
@@ -139,6 +141,10 @@ def _signal_scale(signal: Signal, params: BeamTipBody, units: str) -> float:
     return 1.0 if signal.angular else s.length
 
 
+class ReducedModelWarning(UserWarning):
+    """A reduced model keeps only one mode of a degenerate pair."""
+
+
 class _Plant:
     """Speed-independent pieces of the exported systems (shared by a family)."""
 
@@ -175,7 +181,17 @@ class _Plant:
                     f"modes={m} is invalid: must be <= the number of degrees of freedom "
                     f"({model.ndof})"
                 )
-            w2, phi = sla.eigh(model.K, model.M, subset_by_index=[0, m - 1])
+            top = min(m, model.ndof - 1)
+            w2, phi = sla.eigh(model.K, model.M, subset_by_index=[0, top])
+            if m < model.ndof and abs(w2[m] - w2[m - 1]) <= 1e-8 * w2[m]:
+                warnings.warn(
+                    f"modes={m} splits a degenerate pair of non-spinning modes (frequency "
+                    f"{np.sqrt(w2[m]):.6g}); the reduced model then depends on an arbitrary "
+                    f"basis of the pair: use modes={m + 1} or {m - 1}",
+                    ReducedModelWarning,
+                    stacklevel=4,
+                )
+            w2, phi = w2[:m], phi[:, :m]
             self.phi = phi
             self.mk = np.diag(w2)
             self.mc, self.mg, self.md = (phi.T @ X @ phi for X in (model.C, model.G, D))
@@ -261,6 +277,8 @@ def to_statespace(
     modes : int, optional
         Project onto the first ``modes`` modes of the non-spinning system
         (``1 <= modes <= ndof``).  States are then ``mode1, ..., mode1_dot, ...``.
+        Warns :class:`ReducedModelWarning` if ``modes`` splits a degenerate
+        pair (symmetric systems: use an even number).
     method : {"galerkin", "fem"}
         Discretisation used when ``system`` is a BeamTipBody.
     elements : int

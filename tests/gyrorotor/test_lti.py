@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import pickle
+import warnings
 from dataclasses import replace
 
 import control
@@ -343,3 +344,15 @@ def test_si_model_from_geometry():
     np.testing.assert_allclose(positive_frequencies(si), f * positive_frequencies(nd), rtol=1e-9)
     rest = to_statespace(params, 0.0, n=10, inputs="F1", outputs="u1c", units="si")
     assert positive_frequencies(rest)[0] / (2 * np.pi) == pytest.approx(807.3, rel=0.01)
+
+
+def test_reduced_model_warns_when_splitting_a_degenerate_pair(small):
+    from gyrorotor.lti import ReducedModelWarning
+
+    with pytest.warns(ReducedModelWarning, match="modes=3 splits a degenerate pair"):
+        to_statespace(small["symmetric"], 1.0, inputs="F1", outputs="u1c", modes=3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", ReducedModelWarning)
+        to_statespace(small["symmetric"], 1.0, inputs="F1", outputs="u1c", modes=4)
+        to_statespace(small["asymmetric"], 1.0, inputs="F1", outputs="u1c", modes=3)
+        to_statespace(small["symmetric"], 1.0, inputs="F1", outputs="u1c", modes=40)
