@@ -57,6 +57,14 @@ from .tuning import (
 
 # --- end python-control export and tuning ---
 
+# isort: split
+# --- speed sweeps (issue 7): tracked Campbell diagrams, stability regions and maps ---
+from .plotting import campbell_plot, chi_plot, locus_plot, stability_map_plot
+from .stability import StabilityMap, StabilityRegions, stability_map, stability_regions
+from .sweep import SpeedSweep, sweep
+
+# --- end speed sweeps ---
+
 __all__ = [
     "ASYMMETRIC",
     "SYMMETRIC",
@@ -110,4 +118,15 @@ __all__ = [
     "to_rpm",
     "to_statespace",
     "tune",
+    # speed sweeps (issue 7)
+    "SpeedSweep",
+    "StabilityMap",
+    "StabilityRegions",
+    "campbell_plot",
+    "chi_plot",
+    "locus_plot",
+    "stability_map",
+    "stability_map_plot",
+    "stability_regions",
+    "sweep",
 ]
