@@ -41,6 +41,23 @@ from .fem import FEModel, fem
 # --- end gyrorotor verification ---
 
 # isort: split
+# --- python-control export and tuning (issue 6) ---
+from .lti import ReducedModelWarning, from_rpm, rpm, statespace_family, to_rpm, to_statespace
+from .lti_damping import ModalDamping, Rayleigh, parse_damping
+from .lti_reduction import ReductionReport, reduction_error
+from .tuning import (
+    CriticalSpeedMargin,
+    Design,
+    FrequencySplit,
+    ModeFrequency,
+    ModeMatch,
+    TuningResult,
+    tune,
+)
+
+# --- end python-control export and tuning ---
+
+# isort: split
 # --- speed sweeps (issue 7): tracked Campbell diagrams, stability regions and maps ---
 from .orbits import orbit_spans, orbits_plot, spans_plot
 from .plotting import campbell_plot, chi_plot, locus_plot, regions_plot, stability_map_plot
@@ -79,6 +96,29 @@ __all__ = [
     "orbit_ratio",
     "select_modes",
     "shear_energy_ratio",
+    # gyrorotor verification (issue 3)
+    "FEModel",
+    "closed_form",
+    "fem",
+    # python-control export and tuning (issue 6)
+    "CriticalSpeedMargin",
+    "Design",
+    "FrequencySplit",
+    "ModalDamping",
+    "ModeFrequency",
+    "ModeMatch",
+    "Rayleigh",
+    "ReducedModelWarning",
+    "ReductionReport",
+    "TuningResult",
+    "from_rpm",
+    "parse_damping",
+    "reduction_error",
+    "rpm",
+    "statespace_family",
+    "to_rpm",
+    "to_statespace",
+    "tune",
     # speed sweeps (issue 7)
     "SpeedSweep",
     "StabilityMap",
@@ -94,8 +134,4 @@ __all__ = [
     "stability_map_plot",
     "stability_regions",
     "sweep",
-    # gyrorotor verification (issue 3)
-    "FEModel",
-    "closed_form",
-    "fem",
 ]
