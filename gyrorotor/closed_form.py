@@ -64,7 +64,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ._closed_form_det import coefficients, pair_states, scaled_det, scan, tip_rows
-from .discretisation import check_count, check_speed
+from .discretisation import check_count, check_speed, check_stations
 from .params import BeamTipBody
 
 __all__ = [
@@ -383,9 +383,7 @@ class ModeShape:
         return np.array([self.C1, self.C2, self.C3, self.C4])
 
     def _states(self, x: float | np.ndarray) -> np.ndarray:
-        arr = np.asarray(x, dtype=float)
-        if not np.all(np.isfinite(arr)) or np.any(arr < 0) or np.any(arr > 1):
-            raise ValueError(f"x={x!r} is invalid: stations must be finite and in [0, 1]")
+        arr = check_stations(x)
         _, states = _basis_states(self.params, self.speed, self.frequency, self.orbit, arr)
         return np.tensordot(self.coefficients, states, axes=1)
 

@@ -39,7 +39,9 @@ __all__ = [
     "as_model",
     "blas_single_thread",
     "check_count",
+    "check_real",
     "check_speed",
+    "check_stations",
     "discretise",
 ]
 
@@ -67,6 +69,42 @@ def check_count(name: str, value: object, minimum: int = 1) -> int:
     if value < minimum:
         raise ValueError(f"{name}={value!r} is invalid: must be >= {minimum}")
     return int(value)
+
+
+def check_real(
+    name: str,
+    value: object,
+    minimum: float | None = None,
+    maximum: float | None = None,
+    strict: bool = False,
+) -> float:
+    """Return ``value`` as a finite float within the bounds, else raise.
+
+    ``strict`` makes the bounds exclusive.  Raises ``TypeError`` for a
+    non-real value and ``ValueError`` naming ``name``, the value and the range.
+    """
+    value_f = check_speed(value, name)
+    low_ok = minimum is None or (value_f > minimum if strict else value_f >= minimum)
+    high_ok = maximum is None or (value_f < maximum if strict else value_f <= maximum)
+    if not (low_ok and high_ok):
+        lo = "" if minimum is None else f"{'>' if strict else '>='} {minimum:g}"
+        hi = "" if maximum is None else f"{'<' if strict else '<='} {maximum:g}"
+        rule = " and ".join(r for r in (lo, hi) if r)
+        raise ValueError(f"{name}={value!r} is invalid: must be {rule}")
+    return value_f
+
+
+def check_stations(x: object, name: str = "x") -> np.ndarray:
+    """Return stations ``x`` (scalar or 1-D) as a float array, raising unless all are in [0, 1]."""
+    try:
+        arr = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a real number or a 1-D array of them, got {x!r}") from None
+    if arr.ndim > 1:
+        raise ValueError(f"{name} must be a scalar or a 1-D array, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)) or np.any(arr < 0) or np.any(arr > 1):
+        raise ValueError(f"{name}={x!r} is invalid: stations must be finite and in [0, 1]")
+    return arr
 
 
 @cache

@@ -39,21 +39,19 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .discretisation import FIELDS, Discretisation, Field, check_count, check_speed
+from .discretisation import (
+    FIELDS,
+    Discretisation,
+    Field,
+    check_count,
+    check_speed,
+    check_stations,
+)
 from .params import BeamTipBody
 
 __all__ = ["FEModel", "fem"]
 
 _GAUSS = np.polynomial.legendre.leggauss(4)
-
-
-def _stations(x: float | np.ndarray) -> np.ndarray:
-    arr = np.asarray(x, dtype=float)
-    if arr.ndim > 1:
-        raise ValueError(f"x must be a scalar or a 1-D array, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)) or np.any(arr < 0) or np.any(arr > 1):
-        raise ValueError(f"x={x!r} is invalid: stations must be finite and in [0, 1]")
-    return arr
 
 
 _DEGREE = {"u1": 3, "u2": 3, "theta1": 2, "theta2": 2}
@@ -162,7 +160,7 @@ class FEModel(Discretisation):
         if field not in FIELDS:
             raise ValueError(f"field={field!r} is unknown; valid fields: {FIELDS}")
         derivative = check_count("derivative", derivative, minimum=0)
-        arr = _stations(x)
+        arr = check_stations(x)
         rows = self._rows(field, np.atleast_1d(arr), derivative)
         return rows[0] if arr.ndim == 0 else rows
 

@@ -42,19 +42,17 @@ from collections.abc import Sequence
 import numpy as np
 
 from .basis import basis, gauss
-from .discretisation import FIELDS, Discretisation, Field, blas_single_thread, check_count
+from .discretisation import (
+    FIELDS,
+    Discretisation,
+    Field,
+    blas_single_thread,
+    check_count,
+    check_stations,
+)
 from .params import BeamTipBody
 
 __all__ = ["GalerkinModel", "galerkin"]
-
-
-def _stations(x: float | np.ndarray) -> np.ndarray:
-    arr = np.asarray(x, dtype=float)
-    if arr.ndim > 1:
-        raise ValueError(f"x must be a scalar or a 1-D array, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)) or np.any(arr < 0) or np.any(arr > 1):
-        raise ValueError(f"x={x!r} is invalid: stations must be finite and in [0, 1]")
-    return arr
 
 
 class GalerkinModel(Discretisation):
@@ -120,7 +118,7 @@ class GalerkinModel(Discretisation):
         if field not in FIELDS:
             raise ValueError(f"field={field!r} is unknown; valid fields: {FIELDS}")
         derivative = check_count("derivative", derivative, minimum=0)
-        arr = _stations(x)
+        arr = check_stations(x)
         sign = 1.0
         if self.vanishing == 2 and field in ("theta1", "theta2"):
             # shear-rigid: theta2 = u1', theta1 = -u2'

@@ -19,7 +19,14 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from .discretisation import Discretisation, Method, as_model, blas_single_thread, check_speed
+from .discretisation import (
+    Discretisation,
+    Method,
+    as_model,
+    blas_single_thread,
+    check_speed,
+    check_stations,
+)
 from .modal import (
     classify_stability,
     normalise_modes,
@@ -207,11 +214,9 @@ def modes(
     """
     W = check_speed(speed)
     model = as_model(system, method=method, n=n, elements=elements)
-    x = np.linspace(0.0, 1.0, 101) if grid is None else np.asarray(grid, dtype=float)
+    x = np.linspace(0.0, 1.0, 101) if grid is None else check_stations(grid, "grid")
     if x.ndim != 1 or x.size < 1:
         raise ValueError(f"grid must be a non-empty 1-D array of stations, got shape {x.shape}")
-    if not np.all(np.isfinite(x)) or x.min() < 0 or x.max() > 1:
-        raise ValueError("grid is invalid: stations must be finite and in [0, 1]")
     with blas_single_thread():
         lam, vec = model.eig(W)
         stability = classify_stability(lam, rtol)
