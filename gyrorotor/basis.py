@@ -30,7 +30,7 @@ import math
 
 import numpy as np
 
-from .discretisation import check_count
+from .discretisation import check_count, check_real, check_stations
 
 __all__ = ["basis", "gauss", "jacobi"]
 
@@ -58,7 +58,12 @@ def jacobi(n: int, a: float, b: float, t: np.ndarray) -> np.ndarray:
     >>> jacobi(3, 0.0, 2.0, np.array([1.0]))[:, 0]  # P_k(1) = binom(k + a, k)
     array([1., 1., 1.])
     """
+    n = check_count("n", n, minimum=0)
+    check_real("a", a, minimum=-1.0, strict=True)
+    check_real("b", b, minimum=-1.0, strict=True)
     t = np.asarray(t, dtype=float)
+    if not np.all(np.isfinite(t)):
+        raise ValueError(f"t={t!r} is invalid: points must be finite")
     out = np.empty((n,) + t.shape)
     if n == 0:
         return out
@@ -124,7 +129,9 @@ def basis(
     n = check_count("n", n)
     derivative = check_count("derivative", derivative, minimum=0)
     s = check_count("vanishing", vanishing)
-    x = np.asarray(x, dtype=float)
+    if s not in (1, 2):
+        raise ValueError(f"vanishing={vanishing!r} is invalid: must be 1 or 2")
+    x = check_stations(x)
     t = 2 * x - 1
     b = 2.0 * s
     norm = np.sqrt(2 * np.arange(n) + 2 * s + 1).reshape((n,) + (1,) * x.ndim)

@@ -218,6 +218,8 @@ class _Plant:
         W = check_speed(speed) / self.f
         A, B, C, D = self.matrices(W)
         unit = " rad/s" if self.units == "si" else ""
+        if name is not None and not isinstance(name, str):
+            raise TypeError(f"name must be a string or None, got {type(name).__name__} {name!r}")
         label = name or f"gyrorotor W={check_speed(speed):g}{unit}".replace(".", "p")
         return control.ss(
             A,

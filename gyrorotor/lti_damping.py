@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from .discretisation import Discretisation
+from .discretisation import Discretisation, check_real
 
 __all__ = [
     "DampingSpec",
@@ -252,11 +252,13 @@ def damping_matrix(
     >>> bool(np.allclose(D, 0.1 * model.M))
     True
     """
+    if not isinstance(model, Discretisation):
+        raise TypeError(f"model must be a Discretisation, got {type(model).__name__}")
+    f = check_real("frequency_scale", frequency_scale, minimum=0.0, strict=True)
     n = model.ndof
     if damping is None:
         return np.zeros((n, n))
     if isinstance(damping, Rayleigh):
-        f = float(frequency_scale)
         return (damping.a / f) * model.M + (damping.b * f) * model.K
     if isinstance(damping, ModalDamping):
         w2, phi = sla.eigh(model.K, model.M)

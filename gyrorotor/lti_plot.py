@@ -108,6 +108,15 @@ def channel_response(
     w = np.asarray(omega, dtype=float)
     if w.ndim != 1 or w.size == 0 or np.any(~np.isfinite(w)) or np.any(w <= 0):
         raise ValueError("omega is invalid: give a 1-D array of finite frequencies > 0")
+    systems = list(systems) if isinstance(systems, Sequence) else [systems]
+    if not systems or not all(isinstance(s, control.StateSpace) for s in systems):
+        raise TypeError(f"systems={systems!r} is invalid: give a non-empty list of StateSpace")
+    if isinstance(outputs, str) or len(outputs) == 0:
+        raise ValueError(f"outputs={outputs!r} is invalid: give a non-empty list of output names")
+    if labels is not None and (isinstance(labels, str) or len(labels) != len(systems)):
+        raise ValueError(
+            f"labels={labels!r} is invalid: give one label per system ({len(systems)})"
+        )
     mags, phases = [], []
     for sys in systems:
         if input not in sys.input_labels:

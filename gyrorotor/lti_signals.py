@@ -38,7 +38,7 @@ from typing import Literal
 
 import numpy as np
 
-from .discretisation import FIELDS, TIP_QUANTITIES, Discretisation
+from .discretisation import FIELDS, TIP_QUANTITIES, Discretisation, check_real
 
 __all__ = [
     "INPUT_NAMES",
@@ -99,6 +99,28 @@ class Signal:
     station: float | None = None
     rate: bool = False
 
+    def __post_init__(self) -> None:
+        if self.kind not in ("input", "output"):
+            raise ValueError(f"kind={self.kind!r} is unknown; valid: 'input', 'output'")
+        if not isinstance(self.rate, bool):
+            raise TypeError(f"rate must be True or False, got {self.rate!r}")
+        if self.kind == "input":
+            ok = not self.rate and self.quantity in _TIP_LOADS
+        elif self.station is None:
+            ok = self.quantity in TIP_QUANTITIES
+        else:
+            ok = self.quantity in FIELDS
+        if not ok:
+            valid = INPUT_NAMES if self.kind == "input" else OUTPUT_NAMES
+            where = "tip" if self.station is None else "station"
+            raise ValueError(
+                f"{self.kind} quantity={self.quantity!r} (rate={self.rate}, {where}) is "
+                f"unknown; valid {self.kind} names: {valid}"
+            )
+        if self.station is not None:
+            x = check_real("station", self.station, minimum=0.0, maximum=1.0)
+            object.__setattr__(self, "station", x)
+
     @property
     def name(self) -> str:
         """Exported signal name (``.`` in a station written as ``p``)."""
@@ -126,6 +148,8 @@ class Signal:
         For an output ``y = r @ q`` (or ``r @ q'`` for a velocity).  For an
         input the generalised force is ``r * load`` (virtual work).
         """
+        if not isinstance(model, Discretisation):
+            raise TypeError(f"model must be a Discretisation, got {type(model).__name__}")
         if self.kind == "input":
             if self.station is None:
                 return np.asarray(model.tip_rows(_TIP_LOADS[self.quantity]), dtype=float)

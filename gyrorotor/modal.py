@@ -44,6 +44,16 @@ Orbit = Literal["forward", "backward", "planar"]
 Stability = Literal["stable", "divergence", "flutter"]
 
 
+def _finite_eigenvalues(eigenvalues: object) -> np.ndarray:
+    try:
+        ev = np.asarray(eigenvalues, dtype=complex)
+    except (TypeError, ValueError):
+        raise TypeError(f"eigenvalues must be complex numbers, got {eigenvalues!r}") from None
+    if not np.all(np.isfinite(ev)):
+        raise ValueError(f"eigenvalues={ev!r} is invalid: must be finite")
+    return ev
+
+
 def _tolerance(eigenvalues: np.ndarray, rtol: float) -> np.ndarray:
     if not (np.isfinite(rtol) and 0 < rtol < 1):
         raise ValueError(f"rtol={rtol!r} is invalid: must be in (0, 1)")
@@ -76,7 +86,7 @@ def classify_stability(eigenvalues: np.ndarray, rtol: float = 1e-6) -> np.ndarra
     >>> classify_stability([1j, 0.5, -0.5, 0.1 + 2j]).tolist()
     ['stable', 'divergence', 'divergence', 'flutter']
     """
-    ev = np.asarray(eigenvalues, dtype=complex)
+    ev = _finite_eigenvalues(eigenvalues)
     tol = _tolerance(ev, rtol)
     out = np.full(ev.shape, "stable", dtype=object)
     unstable = np.abs(ev.real) > tol
@@ -110,7 +120,9 @@ def select_modes(eigenvalues: np.ndarray) -> np.ndarray:
     >>> select_modes([2j, -2j, 0.3, -0.3, 5j, -5j]).tolist()
     [2, 0, 4]
     """
-    ev = np.asarray(eigenvalues, dtype=complex)
+    ev = _finite_eigenvalues(eigenvalues)
+    if ev.ndim != 1:
+        raise ValueError(f"eigenvalues must be a 1-D array, got shape {ev.shape}")
     idx = np.arange(ev.size)
     real = idx[ev.imag == 0]
     real = real[np.argsort(-ev.real[real], kind="stable")][: (real.size + 1) // 2]

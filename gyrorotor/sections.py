@@ -14,6 +14,8 @@ import math
 import numbers
 from dataclasses import dataclass, fields
 
+from .discretisation import check_real
+
 __all__ = [
     "Circle",
     "CircularTube",
@@ -81,6 +83,9 @@ def cowper_box(depth: float, width: float, web: float, flange: float, poisson: f
     >>> round(cowper_box(1.0, 1.0, 0.1, 0.1, 0.3), 4)  # 160 (1.3) / (384 + 93.6)
     0.4355
     """
+    for name, value in (("depth", depth), ("width", width), ("web", web), ("flange", flange)):
+        check_real(name, value, minimum=0.0, strict=True)
+    check_real("poisson", poisson, minimum=0.0, maximum=0.5)
     m = width * flange / (depth * web)
     n = width / depth
     num = 10 * (1 + poisson) * (1 + 3 * m) ** 2
@@ -114,6 +119,10 @@ def cowper_hollow_circle(ratio: float, poisson: float) -> float:
     >>> round(cowper_hollow_circle(0.5, 0.325), 4)  # 12 mm / 6 mm tube
     0.6224
     """
+    check_real("ratio", ratio, minimum=0.0)
+    if ratio >= 1:
+        raise ValueError(f"ratio={ratio!r} is invalid: must be >= 0 and < 1 (inner / outer)")
+    check_real("poisson", poisson, minimum=0.0, maximum=0.5)
     m2 = ratio * ratio
     return 6 * (1 + poisson) * (1 + m2) ** 2 / (
         (7 + 6 * poisson) * (1 + m2) ** 2 + (20 + 12 * poisson) * m2

@@ -83,6 +83,12 @@ class Design:
     offset: float | None = None
     shear_factors: tuple[float, float] | None = None
 
+    def __post_init__(self) -> None:
+        # validate now (from_geometry raises naming the field), not at tuning time
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", PhysicalityWarning)
+            self.params()
+
     def params(self) -> BeamTipBody:
         """Nondimensional parameters with SI scales (``BeamTipBody.from_geometry``)."""
         from .geometry import from_geometry
