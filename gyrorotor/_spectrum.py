@@ -20,7 +20,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
 from scipy.optimize import linear_sum_assignment
 
 from .discretisation import Discretisation
@@ -220,5 +219,5 @@ def krein(model: Discretisation, speed: float, lam: np.ndarray, q: np.ndarray) -
 
 
 def eigenvalues(model: Discretisation, speed: float) -> np.ndarray:
-    """All eigenvalues at ``speed`` (state matrix, no vectors)."""
-    return sla.eigvals(model.state_matrix(speed), overwrite_a=True, check_finite=False)
+    """All eigenvalues at ``speed`` (state matrix, no vectors; single-thread BLAS)."""
+    return model.eigenvalues(speed)
