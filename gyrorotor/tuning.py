@@ -32,7 +32,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from scipy.optimize import least_squares
 
-from .discretisation import Method, check_count, discretise
+from .discretisation import Discretisation, Method, check_count, discretise
 from .modes import critical_speeds
 from .params import BeamTipBody, PhysicalityWarning
 from .tuning_targets import (
@@ -127,17 +127,18 @@ def _params_of(design: BeamTipBody | Design) -> BeamTipBody:
     return design if isinstance(design, BeamTipBody) else design.params()
 
 
-def _frequencies(params: BeamTipBody, W: float, n: int, method: Method) -> np.ndarray:
-    lam = discretise(params, method=method, n=n).eigenvalues(W)
+def _frequencies(model: Discretisation, W: float) -> np.ndarray:
+    lam = model.eigenvalues(W)
     w = np.sort(lam.imag[lam.imag > 1e-12 * max(1.0, np.abs(lam).max())])
     return w
 
 
-def _achieved(target: Target, params: BeamTipBody, n: int, method: Method) -> float:
+def _achieved(target: Target, model: Discretisation) -> float:
+    params = model.params
     if isinstance(target, CriticalSpeedMargin):
-        wc = critical_speeds(params, n=n, method=method)
+        wc = critical_speeds(model)
         return float(wc[target.index - 1]) if wc.size >= target.index else math.inf
-    w = _frequencies(params, target.speed, n, method)
+    w = _frequencies(model, target.speed)
     if isinstance(target, ModeFrequency):
         if target.units == "nondimensional":
             return float(w[target.mode - 1])
@@ -258,10 +259,10 @@ def tuning_plot(result: TuningResult, ax: plt.Axes | None = None) -> plt.Axes:
     return ax
 
 
-def _campbell(params: BeamTipBody, speeds: np.ndarray, n: int, method: Method) -> np.ndarray:
+def _campbell(model: Discretisation, speeds: np.ndarray) -> np.ndarray:
     out = np.full((speeds.size, 4), np.nan)
     for i, W in enumerate(speeds):
-        w = _frequencies(params, float(W), n, method)[:4]
+        w = _frequencies(model, float(W))[:4]
         out[i, : w.size] = w
     return out
 
@@ -342,11 +343,11 @@ def tune(
                 f"bounds[{name!r}]=({lo[i]!r}, {hi[i]!r}) are invalid: need low < high "
                 f"with the start value {x0[i]!r} inside"
             )
-    base = _params_of(start)
+    base = discretise(_params_of(start), method=method, n=n)
     scales = []
     for t in targets:
         if isinstance(t, (ModeMatch, FrequencySplit)):
-            w = _frequencies(base, t.speed, n, method)
+            w = _frequencies(base, t.speed)
             if w.size < 2 * t.pair:
                 raise ValueError(f"{t!r}: the model has only {w.size} oscillating modes")
             mean = 0.5 * (w[2 * t.pair - 2] + w[2 * t.pair - 1])
@@ -364,9 +365,9 @@ def tune(
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", PhysicalityWarning)
             params = _params_of(build(x))
+        model = discretise(params, method=method, n=n)  # one assembly for all targets
         return np.array(
-            [_residual(t, _achieved(t, params, n, method), s)
-             for t, s in zip(targets, scales, strict=True)]
+            [_residual(t, _achieved(t, model), s) for t, s in zip(targets, scales, strict=True)]
         )
 
     width = np.where(np.isfinite(hi - lo), hi - lo, np.maximum(np.abs(x0), 1.0))
@@ -376,8 +377,9 @@ def tune(
     )
     design = build(fit.x)
     params = _params_of(design)  # validated; warns PhysicalityWarning if unphysical
-    final = residuals(fit.x)
-    achieved = tuple(_achieved(t, params, n, method) for t in targets)
+    model = discretise(params, method=method, n=n)
+    achieved = tuple(_achieved(t, model) for t in targets)
+    final = [_residual(t, v, s) for t, v, s in zip(targets, achieved, scales, strict=True)]
     grid = np.linspace(0.0, 1.2 * max([1.0, *(getattr(t, "speed", 0.0) for t in targets)]), 25)
     return TuningResult(
         start=start,
@@ -394,6 +396,6 @@ def tune(
         message=str(fit.message),
         nfev=int(fit.nfev),
         speeds=grid,
-        before=_campbell(base, grid, n, method),
-        after=_campbell(params, grid, n, method),
+        before=_campbell(base, grid),
+        after=_campbell(model, grid),
     )
