@@ -134,11 +134,18 @@ class _Refiner:
         self._states: dict[float, Status] = {}
         self._seqs: dict[float, tuple[int, ...]] = {}
         self._flutter: dict[float, np.ndarray] = {}
+        self._lam: dict[float, np.ndarray] = {}
+
+    def _eigenvalues(self, x: float) -> np.ndarray:
+        # one eigenvalue solve per speed, shared by state() and flutter()
+        if x not in self._lam:
+            self.solves += 1
+            self._lam[x] = eigenvalues(self.model, x)
+        return self._lam[x]
 
     def state(self, x: float) -> Status:
         if x not in self._states:
-            self.solves += 1
-            self._states[x] = status(eigenvalues(self.model, x))
+            self._states[x] = status(self._eigenvalues(x))
         return self._states[x]
 
     def seq(self, x: float) -> tuple[int, ...]:
@@ -146,13 +153,14 @@ class _Refiner:
             self.solves += 1
             spec = solve(self.model, x)
             self._states.setdefault(x, spec.status)
+            # spec.eigenvalues are the representatives lam[half(lam)]
+            self._flutter.setdefault(x, flutter_frequencies(spec.eigenvalues))
             self._seqs[x] = krein_sequence(self.model, spec, self.fmax)
         return self._seqs[x]
 
     def flutter(self, x: float) -> np.ndarray:
         if x not in self._flutter:
-            self.solves += 1
-            lam = eigenvalues(self.model, x)
+            lam = self._eigenvalues(x)
             self._flutter[x] = flutter_frequencies(lam[half(lam)])
         return self._flutter[x]
 
