@@ -54,6 +54,18 @@ class _Parser(argparse.ArgumentParser):
 def parse_range(text: str) -> np.ndarray:
     """``"a:b:step"`` (inclusive of b) or ``"v1,v2,..."`` as a float array.
 
+    An argparse ``type``: malformed text raises ``argparse.ArgumentTypeError``.
+
+    Parameters
+    ----------
+    text : str
+        ``start:stop:step`` with ``stop > start`` and ``step > 0``, or a
+        comma-separated list of finite values.
+
+    Returns
+    -------
+    ndarray
+
     Examples
     --------
     >>> parse_range("0:1:0.25").tolist()
@@ -99,7 +111,17 @@ def _assignment(text: str) -> tuple[str, float]:
 
 def model_options() -> argparse.ArgumentParser:
     """Parent parser: ``--preset``, repeatable ``--set name=value``, ``--n``, ``--method``,
-    ``--elements``."""
+    ``--elements``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+
+    Examples
+    --------
+    >>> model_options().parse_args(["--set", "nu11=0.014"]).assignments
+    [('nu11', 0.014)]
+    """
     p = argparse.ArgumentParser(add_help=False)
     g = p.add_argument_group("system")
     g.add_argument("--preset", choices=sorted(PRESETS), default="asymmetric",
@@ -113,7 +135,17 @@ def model_options() -> argparse.ArgumentParser:
 
 
 def output_options() -> argparse.ArgumentParser:
-    """Parent parser: ``--json`` or ``--csv``, ``--out FILE`` and ``--plot FILE.png``."""
+    """Parent parser: ``--json`` or ``--csv``, ``--out FILE`` and ``--plot FILE.png``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+
+    Examples
+    --------
+    >>> output_options().parse_args(["--json"]).format
+    'json'
+    """
     p = argparse.ArgumentParser(add_help=False)
     g = p.add_argument_group("output")
     fmt = g.add_mutually_exclusive_group()
@@ -127,7 +159,22 @@ def output_options() -> argparse.ArgumentParser:
 
 
 def speeds_option(default: str = "0:80:0.5") -> argparse.ArgumentParser:
-    """Parent parser: ``--speeds start:stop:step`` (nondimensional) and ``--workers``."""
+    """Parent parser: ``--speeds start:stop:step`` (nondimensional) and ``--workers``.
+
+    Parameters
+    ----------
+    default : str
+        Default speed grid, in :func:`parse_range` syntax.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+
+    Examples
+    --------
+    >>> speeds_option("0:1:0.5").parse_args([]).speeds.tolist()
+    [0.0, 0.5, 1.0]
+    """
     p = argparse.ArgumentParser(add_help=False)
     p.add_argument("--speeds", type=parse_range, default=parse_range(default),
                    help=f"speed grid start:stop:step or list (default {default})")
@@ -140,6 +187,21 @@ def parameters_from_args(args: argparse.Namespace) -> BeamTipBody:
     """The system of ``args``: ``PRESETS[args.preset]`` with every ``--set`` applied.
 
     Raises ValueError (from :class:`BeamTipBody` validation) for invalid values.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed arguments with ``preset`` and ``assignments`` (:func:`model_options`).
+
+    Returns
+    -------
+    BeamTipBody
+
+    Examples
+    --------
+    >>> args = model_options().parse_args(["--preset", "symmetric", "--set", "d=0"])
+    >>> parameters_from_args(args).d
+    0.0
     """
     params = PRESETS[args.preset]
     for name, value in args.assignments:
@@ -287,7 +349,17 @@ def _cmd_map(args: argparse.Namespace) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``gyrorotor`` parser with one subparser per subcommand."""
+    """The ``gyrorotor`` parser with one subparser per subcommand.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+
+    Examples
+    --------
+    >>> build_parser().parse_args(["modes", "--speed", "1.5"]).command
+    'modes'
+    """
     from .stability import PARAMETERS
 
     parser = _Parser(prog="gyrorotor", description=__doc__.splitlines()[0])
@@ -318,7 +390,24 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI; returns the exit status (0, or 2 after an error message)."""
+    """Run the CLI; returns the exit status (0, or 2 after an error message).
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        Command-line arguments without the program name (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> main(["critical-speeds", "--preset", "symmetric", "--n", "6", "--max-speed", "2",
+    ...       "--json"])  # doctest: +ELLIPSIS
+    {...}
+    0
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

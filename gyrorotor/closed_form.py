@@ -363,6 +363,14 @@ class ModeShape:
     C1, C2, C3, C4 : float
         Coefficients (Figs. 3.2-3.6 plot C2 and C4).
     regime : {"trig-hyperbolic", "trig-trig"}
+
+    Examples
+    --------
+    >>> from gyrorotor import SYMMETRIC
+    >>> from gyrorotor.closed_form import frequencies, mode_shape
+    >>> shape = mode_shape(SYMMETRIC, 0.0, float(frequencies(SYMMETRIC, 0.0, 1)[0]))
+    >>> shape.regime, bool(abs(shape.U(0.0)) < 1e-12)  # clamped at x = 0
+    ('trig-hyperbolic', True)
     """
 
     params: BeamTipBody
@@ -388,15 +396,33 @@ class ModeShape:
         return np.tensordot(self.coefficients, states, axes=1)
 
     def U(self, x: float | np.ndarray) -> np.ndarray:
-        """Displacement ``U(x)`` (Eq. 3.10a) at stations x in [0, 1]."""
+        """Displacement ``U(x)`` (Eq. 3.10a) at stations x in [0, 1].
+
+        Parameters
+        ----------
+        x : float or array_like
+            Stations in [0, 1].
+        """
         return self._states(x)[0]
 
     def Theta(self, x: float | np.ndarray) -> np.ndarray:
-        """Rotation ``Theta(x)`` (Eq. 3.10b) at stations x in [0, 1]."""
+        """Rotation ``Theta(x)`` (Eq. 3.10b) at stations x in [0, 1].
+
+        Parameters
+        ----------
+        x : float or array_like
+            Stations in [0, 1].
+        """
         return self._states(x)[1]
 
     def plot(self, ax=None):
-        """Plot ``U`` and ``Theta``; see :func:`mode_shape_plot`."""
+        """Plot ``U`` and ``Theta``; see :func:`mode_shape_plot`.
+
+        Parameters
+        ----------
+        ax : Axes, optional
+            Axes to draw on (default: a new figure).
+        """
         return mode_shape_plot(self, ax=ax)
 
 

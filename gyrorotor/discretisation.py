@@ -53,7 +53,28 @@ TIP_QUANTITIES: tuple[str, ...] = ("u1c", "u2c", "Theta1", "Theta2")
 
 
 def check_speed(speed: object, name: str = "speed") -> float:
-    """Return ``speed`` as a float, raising for non-real or non-finite values."""
+    """Return ``speed`` as a float, raising for non-real or non-finite values.
+
+    Parameters
+    ----------
+    speed : float
+        Value to check.
+    name : str
+        Parameter name used in the error message.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> check_speed(1)
+    1.0
+    >>> check_speed(float("nan"))
+    Traceback (most recent call last):
+    ...
+    ValueError: speed=nan is invalid: must be finite
+    """
     if isinstance(speed, bool) or not isinstance(speed, numbers.Real):
         raise TypeError(f"{name} must be a real number, got {type(speed).__name__} {speed!r}")
     value = float(speed)
@@ -63,7 +84,30 @@ def check_speed(speed: object, name: str = "speed") -> float:
 
 
 def check_count(name: str, value: object, minimum: int = 1) -> int:
-    """Return ``value`` as an int, raising unless it is an integer >= ``minimum``."""
+    """Return ``value`` as an int, raising unless it is an integer >= ``minimum``.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name used in the error message.
+    value : int
+        Value to check (``bool`` is rejected).
+    minimum : int
+        Smallest valid value.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> check_count("n", 3)
+    3
+    >>> check_count("n", 0)
+    Traceback (most recent call last):
+    ...
+    ValueError: n=0 is invalid: must be >= 1
+    """
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise TypeError(f"{name} must be an integer, got {type(value).__name__} {value!r}")
     if value < minimum:
@@ -82,6 +126,30 @@ def check_real(
 
     ``strict`` makes the bounds exclusive.  Raises ``TypeError`` for a
     non-real value and ``ValueError`` naming ``name``, the value and the range.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name used in the error message.
+    value : float
+        Value to check.
+    minimum, maximum : float, optional
+        Bounds (None: unbounded).
+    strict : bool
+        Exclusive bounds.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> check_real("poisson", 0.3, minimum=0.0, maximum=0.5)
+    0.3
+    >>> check_real("scale", 0.0, minimum=0.0, strict=True)
+    Traceback (most recent call last):
+    ...
+    ValueError: scale=0.0 is invalid: must be > 0
     """
     value_f = check_speed(value, name)
     low_ok = minimum is None or (value_f > minimum if strict else value_f >= minimum)
@@ -95,7 +163,29 @@ def check_real(
 
 
 def check_stations(x: object, name: str = "x") -> np.ndarray:
-    """Return stations ``x`` (scalar or 1-D) as a float array, raising unless all are in [0, 1]."""
+    """Return stations ``x`` (scalar or 1-D) as a float array, raising unless all are in [0, 1].
+
+    Parameters
+    ----------
+    x : float or array_like
+        Stations along the beam.
+    name : str
+        Parameter name used in the error message.
+
+    Returns
+    -------
+    ndarray
+        0-D for scalar ``x``, else 1-D.
+
+    Examples
+    --------
+    >>> check_stations([0.0, 0.5]).tolist()
+    [0.0, 0.5]
+    >>> check_stations(1.5)
+    Traceback (most recent call last):
+    ...
+    ValueError: x=1.5 is invalid: stations must be finite and in [0, 1]
+    """
     try:
         arr = np.asarray(x, dtype=float)
     except (TypeError, ValueError):
@@ -162,6 +252,13 @@ class Discretisation(ABC):
         shear strain energy ratio of Eq. 2.25).  Zero for ``kappa = inf``.
     dofs : tuple of str
         One name per generalised coordinate (used for state names).
+
+    Examples
+    --------
+    >>> from gyrorotor import SYMMETRIC, Discretisation, discretise
+    >>> model = discretise(SYMMETRIC, n=4)
+    >>> isinstance(model, Discretisation), model.state_matrix(1.5).shape
+    (True, (32, 32))
     """
 
     method: str = ""
@@ -198,6 +295,15 @@ class Discretisation(ABC):
         """Rows ``R`` with ``R @ q`` = the field (or its x-derivative) at the stations ``x``.
 
         Returns shape ``(len(x), ndof)`` for array ``x`` and ``(ndof,)`` for scalar ``x``.
+
+        Parameters
+        ----------
+        field : {"u1", "u2", "theta1", "theta2"}
+            Beam field.
+        x : float or array_like
+            Stations in [0, 1].
+        derivative : int
+            Order of the x-derivative, >= 0.
         """
 
     def tip_rows(self, name: TipQuantity) -> np.ndarray:
@@ -205,6 +311,11 @@ class Discretisation(ABC):
 
         ``u1c = u1(1) + d theta2(1)``, ``u2c = u2(1) - d theta1(1)``,
         ``Theta1 = theta1(1)``, ``Theta2 = theta2(1)``.
+
+        Parameters
+        ----------
+        name : {"u1c", "u2c", "Theta1", "Theta2"}
+            Tip-body quantity.
         """
         d = self.params.d
         if name == "u1c":
@@ -234,12 +345,24 @@ class Discretisation(ABC):
         return A, -mk, mc, -mg
 
     def stiffness(self, speed: float) -> np.ndarray:
-        """Effective stiffness ``K - W^2 C`` at spin speed ``W``."""
+        """Effective stiffness ``K - W^2 C`` at spin speed ``W``.
+
+        Parameters
+        ----------
+        speed : float
+            Nondimensional spin speed W (finite).
+        """
         W = check_speed(speed)
         return self.K - W * W * self.C
 
     def state_matrix(self, speed: float) -> np.ndarray:
-        """First-order matrix ``A`` for the state ``[q, q']`` (undamped)."""
+        """First-order matrix ``A`` for the state ``[q, q']`` (undamped).
+
+        Parameters
+        ----------
+        speed : float
+            Nondimensional spin speed W (finite).
+        """
         W = check_speed(speed)
         template, neg_mk, mc, neg_mg = self._template
         n = self.ndof
@@ -255,13 +378,24 @@ class Discretisation(ABC):
         """Eigenvalues of the first-order system at spin speed ``W``.
 
         BLAS runs single-threaded here (see :func:`blas_single_thread`).
+
+        Parameters
+        ----------
+        speed : float
+            Nondimensional spin speed W (finite).
         """
         A = self.state_matrix(speed)
         with blas_single_thread():
             return sla.eigvals(A, overwrite_a=True, check_finite=False)
 
     def eig(self, speed: float) -> tuple[np.ndarray, np.ndarray]:
-        """Eigenvalues and right eigenvectors (columns, state ``[q, q']``) at ``W``."""
+        """Eigenvalues and right eigenvectors (columns, state ``[q, q']``) at ``W``.
+
+        Parameters
+        ----------
+        speed : float
+            Nondimensional spin speed W (finite).
+        """
         A = self.state_matrix(speed)
         with blas_single_thread():
             return sla.eig(A, overwrite_a=True, check_finite=False)
@@ -274,7 +408,29 @@ def discretise(
     elements: int = 60,
 ) -> Discretisation:
     """Discretise ``params`` with the Galerkin method (``n`` polynomials per
-    field) or with Timoshenko finite elements (``elements`` elements)."""
+    field) or with Timoshenko finite elements (``elements`` elements).
+
+    Parameters
+    ----------
+    params : BeamTipBody
+        Nondimensional parameters.
+    method : {"galerkin", "fem"}
+        Discretisation.
+    n : int
+        Galerkin basis functions per field (``method="galerkin"``).
+    elements : int
+        Finite elements (``method="fem"``).
+
+    Returns
+    -------
+    Discretisation
+
+    Examples
+    --------
+    >>> from gyrorotor.params import SYMMETRIC
+    >>> discretise(SYMMETRIC, n=4).ndof, discretise(SYMMETRIC, "fem", elements=2).method
+    (16, 'fem')
+    """
     if method == "galerkin":
         from .galerkin import galerkin
 
@@ -292,7 +448,31 @@ def as_model(
     n: int = 25,
     elements: int = 60,
 ) -> Discretisation:
-    """Return ``system`` if it is already discretised, else :func:`discretise` it."""
+    """Return ``system`` if it is already discretised, else :func:`discretise` it.
+
+    Parameters
+    ----------
+    system : BeamTipBody or Discretisation
+        Parameters or a ready model (returned as is; the other arguments are
+        then ignored).
+    method : {"galerkin", "fem"}
+        Discretisation used for a BeamTipBody.
+    n : int
+        Galerkin basis functions per field.
+    elements : int
+        Finite elements.
+
+    Returns
+    -------
+    Discretisation
+
+    Examples
+    --------
+    >>> from gyrorotor import SYMMETRIC, as_model
+    >>> model = as_model(SYMMETRIC, n=4)
+    >>> as_model(model) is model
+    True
+    """
     if isinstance(system, Discretisation):
         return system
     if isinstance(system, BeamTipBody):

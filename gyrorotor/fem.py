@@ -80,12 +80,21 @@ class FEModel(Discretisation):
 
     Attributes
     ----------
+    params : BeamTipBody
+        The discretised parameters.
     elements : int
         Number of equal elements.
     h : float
         Element length ``1 / elements``.
     nodes : ndarray
         Coordinates of the free nodes ``i / elements``, ``i = 1 .. elements``.
+
+    Examples
+    --------
+    >>> from gyrorotor import SYMMETRIC, fem
+    >>> model = fem(SYMMETRIC, elements=4)
+    >>> model.method, model.ndof
+    ('fem', 40)
     """
 
     method = "fem"

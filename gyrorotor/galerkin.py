@@ -62,11 +62,20 @@ class GalerkinModel(Discretisation):
 
     Attributes
     ----------
+    params : BeamTipBody
+        The discretised parameters.
     counts : tuple of int
         ``(N1, N2, M1, M2)`` basis functions for u1, u2, theta1, theta2, or
         ``(N1, N2)`` for ``kappa = inf``.
     vanishing : int
         1 (functions vanish at x = 0) or 2 (with their slope, ``kappa = inf``).
+
+    Examples
+    --------
+    >>> from gyrorotor import SYMMETRIC, galerkin
+    >>> model = galerkin(SYMMETRIC, n=4)
+    >>> model.method, model.ndof, model.dofs[0]
+    ('galerkin', 16, 'a1_1')
     """
 
     method = "galerkin"

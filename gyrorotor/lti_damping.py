@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from .discretisation import Discretisation, check_real
+from .discretisation import Discretisation, check_count, check_real
 
 __all__ = [
     "DampingSpec",
@@ -113,7 +113,13 @@ class ModalDamping:
 
     @classmethod
     def from_q(cls, q: float | tuple[float, ...]) -> ModalDamping:
-        """Damping from quality factors ``Q > 0`` (``zeta = 1 / (2 Q)``)."""
+        """Damping from quality factors ``Q > 0`` (``zeta = 1 / (2 Q)``).
+
+        Parameters
+        ----------
+        q : float or tuple of float
+            Quality factor(s) > 0, one per mode (the last one repeats).
+        """
 
         def one(name: str, value: object) -> float:
             if isinstance(value, bool) or not isinstance(value, numbers.Real):
@@ -135,7 +141,14 @@ class ModalDamping:
         return inv(self.zeta)
 
     def ratios(self, count: int) -> np.ndarray:
-        """Damping ratios of the first ``count`` modes."""
+        """Damping ratios of the first ``count`` modes.
+
+        Parameters
+        ----------
+        count : int
+            Number of modes, >= 0 (the last given ratio repeats).
+        """
+        count = check_count("count", count, minimum=0)
         z = np.atleast_1d(np.asarray(self.zeta, dtype=float))
         out = np.full(count, z[-1])
         out[: min(count, z.size)] = z[:count]

@@ -44,6 +44,16 @@ class ChannelResponse:
         ``|H|`` and unwrapped phase in degrees.
     frequency_unit, gain_unit : str
         Axis annotations.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gyrorotor import SYMMETRIC, statespace_family
+    >>> from gyrorotor.lti_plot import channel_response
+    >>> fam = statespace_family(SYMMETRIC, [0.5], n=6, inputs="F1", outputs="u1c,u2c")
+    >>> r = channel_response(fam, np.logspace(-1, 1, 50), "F1", ["u1c", "u2c"])
+    >>> r.peak.shape, r.labels
+    ((1, 2), ('gyrorotor W=0p5',))
     """
 
     omega: np.ndarray
@@ -61,7 +71,13 @@ class ChannelResponse:
         return self.magnitude.max(axis=-1)
 
     def plot(self, ax: Sequence[plt.Axes] | None = None) -> np.ndarray:
-        """Bode magnitude (top) and phase (bottom) per output; see :func:`channel_response_plot`."""
+        """Bode magnitude (top) and phase (bottom) per output; see :func:`channel_response_plot`.
+
+        Parameters
+        ----------
+        ax : sequence of Axes, optional
+            Magnitude and phase axes per output (default: a new figure).
+        """
         return channel_response_plot(self, ax=ax)
 
 
@@ -206,6 +222,16 @@ class RootLocus:
         The channel ``output -> input`` that is fed back.
     name : str
         System name.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gyrorotor import ASYMMETRIC, to_statespace
+    >>> from gyrorotor.lti_plot import root_locus
+    >>> sys = to_statespace(ASYMMETRIC, 1.5, n=6, inputs="F2", outputs="u2c_dot", modes=4)
+    >>> r = root_locus(sys, np.linspace(0, 0.1, 5), "F2", "u2c_dot")
+    >>> r.loci.shape, bool(r.max_real[-1] < 0)  # velocity feedback damps
+    ((5, 8), True)
     """
 
     gains: np.ndarray
@@ -226,7 +252,13 @@ class RootLocus:
         return self.loci.real.max(axis=1)
 
     def plot(self, ax: plt.Axes | None = None) -> plt.Axes:
-        """Draw the locus; see :func:`root_locus_plot`."""
+        """Draw the locus; see :func:`root_locus_plot`.
+
+        Parameters
+        ----------
+        ax : Axes, optional
+            Axes to draw on (default: a new figure).
+        """
         return root_locus_plot(self, ax=ax)
 
 

@@ -47,6 +47,13 @@ class ReductionReport:
         Lowest natural frequency at ``W = 0``; errors are relative to
         ``max(|full pole|, reference)`` so that poles near zero (critical
         speeds) do not divide by zero.
+
+    Examples
+    --------
+    >>> from gyrorotor import ASYMMETRIC, reduction_error
+    >>> report = reduction_error(ASYMMETRIC, 6, [0.0, 1.0], n=8)
+    >>> report.modes, report.ndof, report.max_error < 1e-3
+    (6, 32, True)
     """
 
     speeds: np.ndarray
@@ -77,7 +84,13 @@ class ReductionReport:
         return float(self.absolute.max())
 
     def plot(self, ax: plt.Axes | None = None) -> plt.Axes:
-        """Plot the largest relative pole error versus speed; see :func:`reduction_plot`."""
+        """Plot the largest relative pole error versus speed; see :func:`reduction_plot`.
+
+        Parameters
+        ----------
+        ax : Axes, optional
+            Axes to draw on (default: a new figure).
+        """
         return reduction_plot(self, ax=ax)
 
 

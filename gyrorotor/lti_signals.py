@@ -92,6 +92,13 @@ class Signal:
         Beam station x in [0, 1], or None for the tip body.
     rate : bool
         For outputs, True for the velocity of the quantity.
+
+    Examples
+    --------
+    >>> Signal("output", "u1", station=0.5, rate=True).name
+    'u1_dot@0p5'
+    >>> Signal("input", "F1").unit
+    'N'
     """
 
     kind: SignalKind
@@ -147,6 +154,11 @@ class Signal:
 
         For an output ``y = r @ q`` (or ``r @ q'`` for a velocity).  For an
         input the generalised force is ``r * load`` (virtual work).
+
+        Parameters
+        ----------
+        model : Discretisation
+            Model whose coordinates the row acts on.
         """
         if not isinstance(model, Discretisation):
             raise TypeError(f"model must be a Discretisation, got {type(model).__name__}")

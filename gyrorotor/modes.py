@@ -89,6 +89,13 @@ class Modes:
     -----
     Degenerate modes (the symmetric system at W = 0) are any combination of
     the two bending planes, so their orbit labels are arbitrary there.
+
+    Examples
+    --------
+    >>> from gyrorotor import SYMMETRIC, modes
+    >>> m = modes(SYMMETRIC, 1.5, n=10)
+    >>> m.frequencies[:2].round(3), m.direction[:2].tolist()  # Sec. 2.3.2
+    (array([0.358, 3.337]), ['forward', 'backward'])
     """
 
     speed: float

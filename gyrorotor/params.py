@@ -61,6 +61,13 @@ class Scales:
     force : float
         Force scale ``E I11 / L^2`` in N (generalised forces of the
         nondimensional equations times this value are in N).
+
+    Examples
+    --------
+    >>> from gyrorotor import Scales
+    >>> s = Scales(frequency=2730.7, length=0.08, force=2.0)
+    >>> s.moment  # force * length, N m
+    0.16
     """
 
     frequency: float
@@ -192,6 +199,21 @@ class BeamTipBody:
         body (``Prism``, ``Cylinder``), the mass-centre offset in m (half the
         body length by default) and optional shear factors (Cowper's by
         default).
+
+        Parameters
+        ----------
+        section : Section
+            Beam cross-section.
+        length : float
+            Beam length in m.
+        material : Material
+            Beam material.
+        body : TipBody, optional
+            Rigid tip body.
+        offset : float, optional
+            Mass-centre offset d in m.
+        shear_factors : (float, float), optional
+            ``(k13, k23)`` instead of Cowper's factors.
 
         Examples
         --------

@@ -64,7 +64,23 @@ WIDE = 0.05  # bisection halves wider than this are searched for hidden bubbles 
 
 @dataclass(frozen=True)
 class Transition:
-    """A change of stability state at ``speed`` (``before`` -> ``after``)."""
+    """A change of stability state at ``speed`` (``before`` -> ``after``).
+
+    Attributes
+    ----------
+    speed : float
+        Speed of the change.
+    before, after : Status
+        States below and above ``speed``.
+    critical : bool
+        True at a critical speed (exact), False at a coalescence (bisected).
+
+    Examples
+    --------
+    >>> from gyrorotor._spectrum import Status
+    >>> Transition(1.86, Status(0, 0), Status(1, 0), True).after.stable
+    False
+    """
 
     speed: float
     before: Status
@@ -74,7 +90,20 @@ class Transition:
 
 @dataclass(frozen=True)
 class Region:
-    """A speed interval of constant stability state."""
+    """A speed interval of constant stability state.
+
+    Attributes
+    ----------
+    start, end : float
+        Speed interval.
+    divergence, flutter : int
+        Numbers of diverging and fluttering branches on it.
+
+    Examples
+    --------
+    >>> Region(1.86, 2.25, 1, 0).stable
+    False
+    """
 
     start: float
     end: float
@@ -89,7 +118,30 @@ class Region:
 
 @dataclass(frozen=True)
 class Cell:
-    """A grid cell to refine: end speeds, their states, signatures and critical speeds."""
+    """A grid cell to refine: end speeds, their states, signatures and critical speeds.
+
+    Attributes
+    ----------
+    start, end : float
+        End speeds.
+    before, after : Status
+        States at the ends.
+    critical : tuple of float
+        Critical speeds inside the cell.
+    suspect : bool
+        Krein signature sequences differ between the (equal-state) ends.
+    fmax : float
+        Highest frequency whose signature is compared.
+    hidden : bool
+        Equal flutter states whose fluttering frequencies do not connect.
+
+    Examples
+    --------
+    >>> from gyrorotor._spectrum import Status
+    >>> cell = Cell(1.5, 2.5, Status(0, 0), Status(0, 0), (1.86, 2.2538), False, 20.0)
+    >>> cell.end - cell.start
+    1.0
+    """
 
     start: float
     end: float
@@ -102,7 +154,29 @@ class Cell:
 
 
 def krein_sequence(model: Discretisation, spectrum, fmax: float) -> tuple[int, ...]:
-    """Krein signatures of the stable branches below ``fmax``, in frequency order."""
+    """Krein signatures of the stable branches below ``fmax``, in frequency order.
+
+    Parameters
+    ----------
+    model : Discretisation
+        Model the spectrum belongs to.
+    spectrum : gyrorotor._spectrum.Spectrum
+        Branch representatives at one speed.
+    fmax : float
+        Highest frequency compared.
+
+    Returns
+    -------
+    tuple of int
+
+    Examples
+    --------
+    >>> from gyrorotor import SYMMETRIC, galerkin
+    >>> from gyrorotor._spectrum import solve
+    >>> model = galerkin(SYMMETRIC, n=4)
+    >>> krein_sequence(model, solve(model, 1.0), 20.0)
+    (1, 1, 1, 1)
+    """
     k = spectrum.krein
     w = spectrum.eigenvalues.imag
     keep = (k != 0) & (w <= fmax)
@@ -110,7 +184,23 @@ def krein_sequence(model: Discretisation, spectrum, fmax: float) -> tuple[int, .
 
 
 def flutter_frequencies(rep: np.ndarray) -> np.ndarray:
-    """Sorted frequencies of the fluttering ones among branch representatives ``rep``."""
+    """Sorted frequencies of the fluttering ones among branch representatives ``rep``.
+
+    Parameters
+    ----------
+    rep : ndarray of complex
+        Branch representatives (``Im >= 0``).
+
+    Returns
+    -------
+    ndarray
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> flutter_frequencies(np.array([0.1 + 2j, 3j, 0.5]))
+    array([2.])
+    """
     tol = REAL_TOL * max(1.0, float(np.max(np.abs(rep))))
     return np.sort(rep.imag[(np.abs(rep.real) > tol) & (rep.imag > tol)])
 
@@ -205,7 +295,33 @@ class _Refiner:
 def refine_cell(
     model: Discretisation, cell: Cell, sequences: tuple[tuple[int, ...], tuple[int, ...]]
 ) -> tuple[list[Transition], int]:
-    """All state changes inside ``cell`` and the number of eigen-solves used."""
+    """All state changes inside ``cell`` and the number of eigen-solves used.
+
+    Parameters
+    ----------
+    model : Discretisation
+        Model to solve.
+    cell : Cell
+        Grid cell with its end states and critical speeds.
+    sequences : (tuple of int, tuple of int)
+        Krein signature sequences (:func:`krein_sequence`) at the two ends.
+
+    Returns
+    -------
+    transitions : list of Transition
+    solves : int
+
+    Examples
+    --------
+    >>> from gyrorotor import ASYMMETRIC, critical_speeds, galerkin
+    >>> from gyrorotor._spectrum import solve
+    >>> model = galerkin(ASYMMETRIC, n=6)
+    >>> a, b = solve(model, 1.5), solve(model, 2.5)
+    >>> crit = tuple(critical_speeds(model, max_speed=3.0))
+    >>> cell = Cell(1.5, 2.5, a.status, b.status, crit, False, 20.0)
+    >>> [round(t.speed, 4) for t in refine_cell(model, cell, ((), ()))[0]]
+    [1.86, 2.2537]
+    """
     r = _Refiner(model, cell.fmax)
     r._states.update({cell.start: cell.before, cell.end: cell.after})
     r._seqs.update({cell.start: sequences[0], cell.end: sequences[1]})
@@ -230,7 +346,29 @@ def refine_cell(
 def pieces(
     start: float, end: float, first: Status, transitions: list[Transition]
 ) -> tuple[Region, ...]:
-    """Regions of constant state between ``start`` and ``end``."""
+    """Regions of constant state between ``start`` and ``end``.
+
+    Parameters
+    ----------
+    start, end : float
+        Speed range.
+    first : Status
+        State at ``start``.
+    transitions : list of Transition
+        State changes inside the range (any order).
+
+    Returns
+    -------
+    tuple of Region
+
+    Examples
+    --------
+    >>> from gyrorotor._spectrum import Status
+    >>> stable, diverging = Status(0, 0), Status(1, 0)
+    >>> t = [Transition(1.86, stable, diverging, True), Transition(2.25, diverging, stable, True)]
+    >>> [(r.start, r.end, r.divergence) for r in pieces(0.0, 3.0, stable, t)]
+    [(0.0, 1.86, 0), (1.86, 2.25, 1), (2.25, 3.0, 0)]
+    """
     out = []
     left, state = start, first
     for t in sorted(transitions, key=lambda t: t.speed):
@@ -245,7 +383,27 @@ def pieces(
 
 
 def intervals(regions: tuple[Region, ...], kind: str) -> tuple[tuple[float, float], ...]:
-    """Merged speed intervals where ``kind`` ("divergence" or "flutter") occurs."""
+    """Merged speed intervals where ``kind`` ("divergence" or "flutter") occurs.
+
+    Parameters
+    ----------
+    regions : tuple of Region
+        Consecutive regions (:func:`pieces`).
+    kind : {"divergence", "flutter"}
+        Instability counted.
+
+    Returns
+    -------
+    tuple of (float, float)
+
+    Examples
+    --------
+    >>> r = (Region(0.0, 1.86, 0, 0), Region(1.86, 2.0, 1, 0), Region(2.0, 2.25, 2, 0))
+    >>> intervals(r, "divergence")
+    ((1.86, 2.25),)
+    """
+    if kind not in ("divergence", "flutter"):
+        raise ValueError(f"kind={kind!r} is unknown; valid kinds: 'divergence', 'flutter'")
     out: list[list[float]] = []
     for r in regions:
         if getattr(r, kind) > 0:
@@ -279,6 +437,38 @@ def find_transitions(
     speed, or when both ends are stable and the Krein signature sequences of
     the ``count`` lowest branches differ.  Returns the transitions and the
     number of eigen-solves.
+
+    Parameters
+    ----------
+    model : Discretisation
+        Model to solve.
+    grid : ndarray
+        Strictly increasing speeds.
+    spectra : sequence of gyrorotor._spectrum.Spectrum
+        Spectrum at each grid speed.
+    critical : ndarray
+        Critical speeds (:func:`gyrorotor.modes.critical_speeds`).
+    count : int
+        Lowest branches whose Krein signatures are compared.
+    executor : concurrent.futures.Executor, optional
+        Refines the cells in parallel; serial when None.
+
+    Returns
+    -------
+    transitions : list of Transition
+    solves : int
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gyrorotor import ASYMMETRIC, critical_speeds, galerkin
+    >>> from gyrorotor._spectrum import solve
+    >>> model = galerkin(ASYMMETRIC, n=6)
+    >>> grid = np.array([1.5, 2.5])
+    >>> found, _ = find_transitions(model, grid, [solve(model, w) for w in grid],
+    ...                             critical_speeds(model, max_speed=3.0), 4)
+    >>> [round(t.speed, 4) for t in found]  # Sec. 2.3.1: 1.86, 2.2538
+    [1.86, 2.2537]
     """
     tasks = []
     for k in range(grid.size - 1):

@@ -133,6 +133,13 @@ def cowper_hollow_circle(ratio: float, poisson: float) -> float:
 class RectangularTube:
     """Rectangular tube; outer and inner sizes along E1 and E2 in m.
 
+    Parameters
+    ----------
+    outer1, outer2 : float
+        Outer sizes along E1 and E2 in m.
+    inner1, inner2 : float
+        Inner sizes in m, each below the outer one.
+
     Examples
     --------
     >>> t = RectangularTube(10e-3, 12.5e-3, 6e-3, 8.5e-3)  # asymmetric system
@@ -170,7 +177,13 @@ class RectangularTube:
         return (self.outer1 * self.outer2**3 - self.inner1 * self.inner2**3) / 12
 
     def shear_factors(self, poisson: float) -> tuple[float, float]:
-        """Cowper's thin-walled box factors ``(k13, k23)`` (midline dimensions)."""
+        """Cowper's thin-walled box factors ``(k13, k23)`` (midline dimensions).
+
+        Parameters
+        ----------
+        poisson : float
+            Poisson's ratio in [0, 0.5].
+        """
         h1, h2 = (self.outer1 + self.inner1) / 2, (self.outer2 + self.inner2) / 2
         t1, t2 = (self.outer1 - self.inner1) / 2, (self.outer2 - self.inner2) / 2
         # shear along E1: webs are the walls at +-X2 (thickness t2), flanges at +-X1
@@ -180,6 +193,11 @@ class RectangularTube:
 @dataclass(frozen=True)
 class Rectangle:
     """Solid rectangle; sizes along E1 and E2 in m.
+
+    Parameters
+    ----------
+    size1, size2 : float
+        Sizes along E1 and E2 in m, > 0.
 
     Examples
     --------
@@ -209,7 +227,13 @@ class Rectangle:
         return self.size1 * self.size2**3 / 12
 
     def shear_factors(self, poisson: float) -> tuple[float, float]:
-        """Cowper's rectangle factor ``10 (1+nu) / (12 + 11 nu)`` for both directions."""
+        """Cowper's rectangle factor ``10 (1+nu) / (12 + 11 nu)`` for both directions.
+
+        Parameters
+        ----------
+        poisson : float
+            Poisson's ratio in [0, 0.5].
+        """
         k = 10 * (1 + poisson) / (12 + 11 * poisson)
         return k, k
 
@@ -217,6 +241,11 @@ class Rectangle:
 @dataclass(frozen=True)
 class CircularTube:
     """Circular tube; outer and inner diameters in m.
+
+    Parameters
+    ----------
+    outer_diameter, inner_diameter : float
+        Diameters in m, ``0 < inner < outer``.
 
     Examples
     --------
@@ -251,7 +280,13 @@ class CircularTube:
         return self.I11
 
     def shear_factors(self, poisson: float) -> tuple[float, float]:
-        """Cowper's hollow-circle factor for both directions."""
+        """Cowper's hollow-circle factor for both directions.
+
+        Parameters
+        ----------
+        poisson : float
+            Poisson's ratio in [0, 0.5].
+        """
         k = cowper_hollow_circle(self.inner_diameter / self.outer_diameter, poisson)
         return k, k
 
@@ -259,6 +294,11 @@ class CircularTube:
 @dataclass(frozen=True)
 class Circle:
     """Solid circle; diameter in m.
+
+    Parameters
+    ----------
+    diameter : float
+        Diameter in m, > 0.
 
     Examples
     --------
@@ -287,7 +327,13 @@ class Circle:
         return self.I11
 
     def shear_factors(self, poisson: float) -> tuple[float, float]:
-        """Cowper's solid-circle factor for both directions."""
+        """Cowper's solid-circle factor for both directions.
+
+        Parameters
+        ----------
+        poisson : float
+            Poisson's ratio in [0, 0.5].
+        """
         k = cowper_hollow_circle(0.0, poisson)
         return k, k
 

@@ -55,6 +55,13 @@ class StabilityRegions:
         Several branches diverging at once; direct divergence/flutter transitions.
     solves : int
         Eigen-solves used.
+
+    Examples
+    --------
+    >>> from gyrorotor import ASYMMETRIC, stability_regions
+    >>> r = stability_regions(ASYMMETRIC, [0.0, 1.5, 3.0], n=10)
+    >>> [(round(a, 4), round(b, 4)) for a, b in r.divergence]  # Sec. 2.3.1: 1.86, 2.2538
+    [(1.86, 2.2537)]
     """
 
     speeds: tuple[float, float]
@@ -74,7 +81,13 @@ class StabilityRegions:
         return rg.intervals(self.regions, "flutter")
 
     def plot(self, ax=None):
-        """Intervals along the speed axis; see :func:`gyrorotor.plotting.regions_plot`."""
+        """Intervals along the speed axis; see :func:`gyrorotor.plotting.regions_plot`.
+
+        Parameters
+        ----------
+        ax : Axes, optional
+            Axes to draw on (default: a new figure).
+        """
         from .plotting import regions_plot
 
         return regions_plot(self, ax=ax)
@@ -167,6 +180,13 @@ class StabilityMap:
         One per value.
     method : str
         Discretisation method.
+
+    Examples
+    --------
+    >>> from gyrorotor import ASYMMETRIC, stability_map
+    >>> m = stability_map(ASYMMETRIC, "alpha", [1.486, 2.0], [0.0, 1.0, 2.0, 3.0], n=10)
+    >>> [round(d[0][1], 4) for d in m.divergence]  # upper end of the first divergence
+    [2.2537, 2.5944]
     """
 
     params: BeamTipBody
@@ -197,7 +217,13 @@ class StabilityMap:
 
     def plot(self, ax=None):
         """Critical speeds and instability markers (Fig. 2.10); see
-        :func:`gyrorotor.plotting.stability_map_plot`."""
+        :func:`gyrorotor.plotting.stability_map_plot`.
+
+        Parameters
+        ----------
+        ax : Axes, optional
+            Axes to draw on (default: a new figure).
+        """
         from .plotting import stability_map_plot
 
         return stability_map_plot(self, ax=ax)

@@ -67,6 +67,11 @@ class Veering:
         Minimum frequency gap ``omega_upper - omega_lower``.
     lower, upper : str
         Labels of the branches on the lower and the upper locus.
+
+    Examples
+    --------
+    >>> Veering(speed=25.6, gap=0.2, lower="5F", upper="5B").upper
+    '5B'
     """
 
     speed: float
@@ -82,6 +87,18 @@ class Unusual:
     ``kind`` is "multiple-divergence" (several branches diverge on
     ``[start, end]``), "divergence-to-flutter" or "flutter-to-divergence"
     (a direct transition with no stable gap, at ``start == end``).
+
+    Attributes
+    ----------
+    kind : str
+        One of the three kinds above.
+    start, end : float
+        Speed interval (equal for a direct transition).
+
+    Examples
+    --------
+    >>> Unusual("divergence-to-flutter", 40.0, 40.0).kind
+    'divergence-to-flutter'
     """
 
     kind: Literal["multiple-divergence", "divergence-to-flutter", "flutter-to-divergence"]
@@ -124,6 +141,14 @@ class SpeedSweep:
         Discretisation method.
     solves : int
         Number of eigenvalue solutions used (grid, tracking and refinement).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gyrorotor import ASYMMETRIC, sweep
+    >>> s = sweep(ASYMMETRIC, np.arange(0.0, 3.01, 0.5), n=10, branches=4)
+    >>> s.labels, s.frequencies.shape
+    (('1F', '1B', '2F', '2B'), (7, 4))
     """
 
     params: BeamTipBody
@@ -171,7 +196,13 @@ class SpeedSweep:
         return np.where(self.stable & clear, out, np.nan)
 
     def frequencies_in(self, frame: Frame = "rotating") -> np.ndarray:
-        """Frequencies in the ``"rotating"`` or ``"inertial"`` frame."""
+        """Frequencies in the ``"rotating"`` or ``"inertial"`` frame.
+
+        Parameters
+        ----------
+        frame : {"rotating", "inertial"}
+            Reference frame of the frequencies.
+        """
         if frame == "rotating":
             return self.frequencies
         if frame == "inertial":
@@ -189,34 +220,85 @@ class SpeedSweep:
         return rg.intervals(self.regions, "flutter")
 
     def branch(self, label: str) -> int:
-        """Column index of the branch called ``label``."""
+        """Column index of the branch called ``label``.
+
+        Parameters
+        ----------
+        label : str
+            Branch label such as ``"1F"``.
+        """
         if label not in self.labels:
             raise ValueError(f"branch {label!r} is unknown; labels: {self.labels}")
         return self.labels.index(label)
 
     def plot(self, frame: Frame = "rotating", ax=None):
-        """Campbell diagram (Fig. 2.2); see :func:`gyrorotor.plotting.campbell_plot`."""
+        """Campbell diagram (Fig. 2.2); see :func:`gyrorotor.plotting.campbell_plot`.
+
+        Parameters
+        ----------
+        frame : {"rotating", "inertial"}
+            Reference frame of the frequencies.
+        ax : array of two Axes, optional
+            Axes for the imaginary and real parts (default: a new figure).
+        """
         from .plotting import campbell_plot
 
         return campbell_plot(self, frame=frame, ax=ax)
 
     def locus_plot(self, labels: Sequence[str] | None = None, ax=None):
         """Eigenvalue loci in the complex plane (Fig. 2.12b); see
-        :func:`gyrorotor.plotting.locus_plot`."""
+        :func:`gyrorotor.plotting.locus_plot`.
+
+        Parameters
+        ----------
+        labels : sequence of str, optional
+            Branches to draw (default: all tracked).
+        ax : Axes, optional
+            Axes to draw on (default: a new figure).
+        """
         from .plotting import locus_plot
 
         return locus_plot(self, labels=labels, ax=ax)
 
     def chi_plot(self, labels: Sequence[str] | None = None, ax=None):
         """Shear strain energy ratio versus speed (Fig. 2.5); see
-        :func:`gyrorotor.plotting.chi_plot`."""
+        :func:`gyrorotor.plotting.chi_plot`.
+
+        Parameters
+        ----------
+        labels : sequence of str, optional
+            Branches to draw (default: all tracked).
+        ax : Axes, optional
+            Axes to draw on (default: a new figure).
+        """
         from .plotting import chi_plot
 
         return chi_plot(self, labels=labels, ax=ax)
 
 
 def check_speeds(speeds: object, name: str = "speeds") -> np.ndarray:
-    """Return ``speeds`` as a float array: 1-D, >= 2 finite, strictly increasing values."""
+    """Return ``speeds`` as a float array: 1-D, >= 2 finite, strictly increasing values.
+
+    Parameters
+    ----------
+    speeds : array_like
+        Speeds to check.
+    name : str
+        Parameter name used in the error message.
+
+    Returns
+    -------
+    ndarray
+
+    Examples
+    --------
+    >>> check_speeds([0, 1.5]).tolist()
+    [0.0, 1.5]
+    >>> check_speeds([0.0, 1.0, 1.0])
+    Traceback (most recent call last):
+    ...
+    ValueError: speeds must be strictly increasing
+    """
     try:
         arr = np.asarray(speeds, dtype=float)
     except (TypeError, ValueError) as exc:

@@ -74,6 +74,13 @@ class Design:
         Mass-centre offset d in m (None: half the body length).
     shear_factors : (float, float) or None
         ``(k13, k23)`` (None: Cowper's factors of the section).
+
+    Examples
+    --------
+    >>> from gyrorotor import Circle, Design, Material
+    >>> d = Design(Circle(0.01), 0.1, Material(2.1e11, 8.1e10, 7850.0))
+    >>> round(d.params().scales.frequency, 1)  # rad/s
+    1293.0
     """
 
     section: object
@@ -173,17 +180,32 @@ class TuningResult:
     params : BeamTipBody
         Nondimensional parameters of the tuned design (validated).
     vary : tuple of str
-        Names varied; ``initial`` and ``values`` are their start and tuned values.
+        Names varied.
+    initial, values : tuple of float
+        Start and tuned values of the varied names.
     targets : tuple
-        The targets; ``achieved`` holds the tuned quantity of each (pair
-        difference, frequency or critical speed) and ``residuals`` the
-        scaled mismatch (relative to the pair's mean frequency for matching).
+        The targets.
+    achieved, residuals : tuple of float
+        The tuned quantity of each target (pair difference, frequency or
+        critical speed) and its scaled mismatch (relative to the pair's mean
+        frequency for matching).
+    tolerance : float
+        Largest accepted absolute residual.
     success : bool
         The optimiser converged and every residual is below ``tolerance``.
     message : str
-        The optimiser's message; ``nfev`` its function evaluations.
+        The optimiser's message.
+    nfev : int
+        Its number of function evaluations.
     speeds, before, after : ndarray
         First four frequencies versus speed before and after tuning (for the plot).
+
+    Examples
+    --------
+    >>> from gyrorotor import ASYMMETRIC, ModeMatch, tune
+    >>> result = tune(ASYMMETRIC, ModeMatch(), vary=["alpha"], n=8)
+    >>> result.success, round(result.params.alpha, 3)  # near 1: nu22 differs from nu11
+    (True, 1.003)
     """
 
     start: BeamTipBody | Design
@@ -218,7 +240,13 @@ class TuningResult:
         return "\n".join(lines)
 
     def plot(self, ax: plt.Axes | None = None) -> plt.Axes:
-        """Frequencies versus speed before and after; see :func:`tuning_plot`."""
+        """Frequencies versus speed before and after; see :func:`tuning_plot`.
+
+        Parameters
+        ----------
+        ax : Axes, optional
+            Axes to draw on (default: a new figure).
+        """
         return tuning_plot(self, ax=ax)
 
 

@@ -32,6 +32,13 @@ def _speed(value: object) -> float:
 class ModeMatch:
     """Frequencies ``2 pair - 1`` and ``2 pair`` equal at ``speed``.
 
+    Parameters
+    ----------
+    speed : float
+        Nondimensional operating speed.
+    pair : int
+        Mode pair, >= 1.
+
     Examples
     --------
     >>> ModeMatch(speed=0.0, pair=1).describe()
@@ -53,6 +60,15 @@ class ModeMatch:
 @dataclass(frozen=True)
 class FrequencySplit:
     """Frequency ``2 pair`` minus frequency ``2 pair - 1`` equal to ``split`` (>= 0).
+
+    Parameters
+    ----------
+    split : float
+        Required frequency difference (nondimensional), >= 0.
+    speed : float
+        Nondimensional operating speed.
+    pair : int
+        Mode pair, >= 1.
 
     Examples
     --------
@@ -82,6 +98,17 @@ class ModeFrequency:
     ``units="hz"`` gives ``frequency`` in Hz (needs ``params.scales``, e.g. a
     :class:`Design`); ``speed`` stays nondimensional.
 
+    Parameters
+    ----------
+    frequency : float
+        Required frequency, > 0 (nondimensional or Hz).
+    mode : int
+        Frequency number, >= 1.
+    speed : float
+        Nondimensional operating speed.
+    units : {"nondimensional", "hz"}
+        Unit of ``frequency``.
+
     Examples
     --------
     >>> ModeFrequency(2.0, mode=1).describe()
@@ -110,6 +137,13 @@ class ModeFrequency:
 @dataclass(frozen=True)
 class CriticalSpeedMargin:
     """Critical speed number ``index`` (1-based) at least ``minimum`` (> 0).
+
+    Parameters
+    ----------
+    minimum : float
+        Lowest acceptable critical speed (nondimensional), > 0.
+    index : int
+        Critical speed number, >= 1.
 
     Examples
     --------

@@ -8,7 +8,16 @@ import numpy as np
 import pytest
 
 import gyrorotor as g
-from gyrorotor import basis, closed_form, lti_damping, lti_plot, lti_signals, modal, sections
+from gyrorotor import (
+    basis,
+    closed_form,
+    lti_damping,
+    lti_plot,
+    lti_signals,
+    modal,
+    regions,
+    sections,
+)
 
 NAN = math.nan
 A, S = g.ASYMMETRIC, g.SYMMETRIC
@@ -87,6 +96,10 @@ CASES = [
     ("damping-scale-zero", lambda m, s: lti_damping.damping_matrix(m, None, 0.0), ValueError,
      "frequency_scale=0.0"),
     ("damping-model", lambda m, s: lti_damping.damping_matrix(A, None), TypeError, "model must"),
+    ("damping-ratios-count", lambda m, s: g.ModalDamping(0.01).ratios(-1), ValueError,
+     "count=-1"),
+    ("intervals-kind", lambda m, s: regions.intervals((), "veering"), ValueError,
+     "kind='veering'"),
     # channel response
     ("response-labels", lambda m, s: lti_plot.channel_response(
         [s], [1.0], "F1", ["u1c"], labels=["a", "b"]), ValueError, "one label per system"),
