@@ -176,6 +176,38 @@ class Modes:
 
         return modes_plot(self, ax=ax, modes=modes)
 
+    def spans_plot(self, mode: int = 0, ax=None):
+        """Shape of one mode with its forward-orbit spans shaded (Fig. 2.6c); see
+        :func:`gyrorotor.orbits.spans_plot`.
+
+        Parameters
+        ----------
+        mode : int
+            Mode index (0 = lowest frequency).
+        ax : Axes, optional
+            Axes to draw on (default: a new figure).
+        """
+        from .orbits import spans_plot
+
+        return spans_plot(self, mode=mode, ax=ax)
+
+    def orbits_plot(self, mode: int = 0, stations=(1 / 3, 2 / 3, 1.0), ax=None):
+        """Orbits of one mode at beam stations (Fig. 2.9); see
+        :func:`gyrorotor.orbits.orbits_plot`.
+
+        Parameters
+        ----------
+        mode : int
+            Mode index (0 = lowest frequency).
+        stations : sequence of float
+            Stations x in [0, 1].
+        ax : array of Axes, optional
+            Axes to draw on (default: a new figure).
+        """
+        from .orbits import orbits_plot
+
+        return orbits_plot(self, mode=mode, stations=stations, ax=ax)
+
 
 def modes(
     system: BeamTipBody | Discretisation,

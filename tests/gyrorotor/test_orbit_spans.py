@@ -71,3 +71,19 @@ def test_plots_and_bad_input(model):
         spans_plot(m, mode=10**6)
     with pytest.raises(ValueError, match="stations"):
         orbits_plot(m, stations=(1.5,))
+
+
+def test_modes_methods_delegate_to_orbit_plots():
+    m = modes(galerkin(ASYMMETRIC, n=8), 25.6, grid=np.linspace(0, 1, 101))
+    k = int(np.argmax(m.frequencies > 30))
+    ax_method, ax_function = m.spans_plot(mode=k), spans_plot(m, mode=k)
+    assert len(ax_method.patches) == len(ax_function.patches) > 0
+    assert ax_method.get_xlabel() == ax_function.get_xlabel()
+    axes = m.orbits_plot(mode=1, stations=(0.5, 1.0))
+    assert axes.shape == (2,) and axes[1].get_xlabel().startswith("$u_1")
+    np.testing.assert_array_equal(
+        axes[1].lines[0].get_xydata(), orbits_plot(m, 1, (0.5, 1.0))[1].lines[0].get_xydata()
+    )
+    plt.close("all")
+    with pytest.raises(ValueError, match="mode"):
+        m.spans_plot(mode=-1)
