@@ -9,7 +9,7 @@ branches blue, unstable red, arrows in the direction of increasing gain).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import control
@@ -124,7 +124,10 @@ def channel_response(
     w = np.asarray(omega, dtype=float)
     if w.ndim != 1 or w.size == 0 or np.any(~np.isfinite(w)) or np.any(w <= 0):
         raise ValueError("omega is invalid: give a 1-D array of finite frequencies > 0")
-    systems = list(systems) if isinstance(systems, Sequence) else [systems]
+    if isinstance(systems, control.StateSpace):
+        systems = [systems]
+    elif isinstance(systems, Iterable) and not isinstance(systems, (str, dict)):
+        systems = list(systems)
     if not systems or not all(isinstance(s, control.StateSpace) for s in systems):
         raise TypeError(f"systems={systems!r} is invalid: give a non-empty list of StateSpace")
     if isinstance(outputs, str) or len(outputs) == 0:

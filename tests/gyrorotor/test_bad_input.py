@@ -105,6 +105,8 @@ CASES = [
         [s], [1.0], "F1", ["u1c"], labels=["a", "b"]), ValueError, "one label per system"),
     ("response-empty", lambda m, s: lti_plot.channel_response([], [1.0], "F1", ["u1c"]),
      TypeError, "non-empty list"),
+    ("response-dict", lambda m, s: lti_plot.channel_response({0.0: s}, [1.0], "F1", ["u1c"]),
+     TypeError, "non-empty list"),
     ("response-outputs-str", lambda m, s: lti_plot.channel_response([s], [1.0], "F1", "u1c"),
      ValueError, "outputs="),
     # sections and designs
@@ -136,5 +138,7 @@ def test_valid_signal_and_design_still_work(model):
     # the new constructor checks accept what parse_signal and from_geometry produce
     sig = lti_signals.Signal("output", "u1", station=np.float64(0.5), rate=True)
     assert sig.name == "u1_dot@0p5" and sig.row(model).shape == (model.ndof,)
+    gen = (sys for sys in [g.to_statespace(model, 0.0, inputs="F1", outputs="u1c")])
+    assert lti_plot.channel_response(gen, [1.0], "F1", ["u1c"]).magnitude.shape == (1, 1, 1)
     design = g.Design(g.Circle(0.01), 0.1, STEEL)
     assert design.params().scales is not None
