@@ -42,19 +42,17 @@ from collections.abc import Sequence
 import numpy as np
 
 from .basis import basis, gauss
-from .discretisation import FIELDS, Discretisation, Field, blas_single_thread, check_count
+from .discretisation import (
+    FIELDS,
+    Discretisation,
+    Field,
+    blas_single_thread,
+    check_count,
+    check_stations,
+)
 from .params import BeamTipBody
 
 __all__ = ["GalerkinModel", "galerkin"]
-
-
-def _stations(x: float | np.ndarray) -> np.ndarray:
-    arr = np.asarray(x, dtype=float)
-    if arr.ndim > 1:
-        raise ValueError(f"x must be a scalar or a 1-D array, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)) or np.any(arr < 0) or np.any(arr > 1):
-        raise ValueError(f"x={x!r} is invalid: stations must be finite and in [0, 1]")
-    return arr
 
 
 class GalerkinModel(Discretisation):
@@ -64,11 +62,20 @@ class GalerkinModel(Discretisation):
 
     Attributes
     ----------
+    params : BeamTipBody
+        The discretised parameters.
     counts : tuple of int
         ``(N1, N2, M1, M2)`` basis functions for u1, u2, theta1, theta2, or
         ``(N1, N2)`` for ``kappa = inf``.
     vanishing : int
         1 (functions vanish at x = 0) or 2 (with their slope, ``kappa = inf``).
+
+    Examples
+    --------
+    >>> from gyrorotor import SYMMETRIC, galerkin
+    >>> model = galerkin(SYMMETRIC, n=4)
+    >>> model.method, model.ndof, model.dofs[0]
+    ('galerkin', 16, 'a1_1')
     """
 
     method = "galerkin"
@@ -120,7 +127,7 @@ class GalerkinModel(Discretisation):
         if field not in FIELDS:
             raise ValueError(f"field={field!r} is unknown; valid fields: {FIELDS}")
         derivative = check_count("derivative", derivative, minimum=0)
-        arr = _stations(x)
+        arr = check_stations(x)
         sign = 1.0
         if self.vanishing == 2 and field in ("theta1", "theta2"):
             # shear-rigid: theta2 = u1', theta1 = -u2'

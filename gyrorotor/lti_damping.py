@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from .discretisation import Discretisation
+from .discretisation import Discretisation, check_count, check_real
 
 __all__ = [
     "DampingSpec",
@@ -113,7 +113,13 @@ class ModalDamping:
 
     @classmethod
     def from_q(cls, q: float | tuple[float, ...]) -> ModalDamping:
-        """Damping from quality factors ``Q > 0`` (``zeta = 1 / (2 Q)``)."""
+        """Damping from quality factors ``Q > 0`` (``zeta = 1 / (2 Q)``).
+
+        Parameters
+        ----------
+        q : float or tuple of float
+            Quality factor(s) > 0, one per mode (the last one repeats).
+        """
 
         def one(name: str, value: object) -> float:
             if isinstance(value, bool) or not isinstance(value, numbers.Real):
@@ -135,7 +141,14 @@ class ModalDamping:
         return inv(self.zeta)
 
     def ratios(self, count: int) -> np.ndarray:
-        """Damping ratios of the first ``count`` modes."""
+        """Damping ratios of the first ``count`` modes.
+
+        Parameters
+        ----------
+        count : int
+            Number of modes, >= 0 (the last given ratio repeats).
+        """
+        count = check_count("count", count, minimum=0)
         z = np.atleast_1d(np.asarray(self.zeta, dtype=float))
         out = np.full(count, z[-1])
         out[: min(count, z.size)] = z[:count]
@@ -252,11 +265,13 @@ def damping_matrix(
     >>> bool(np.allclose(D, 0.1 * model.M))
     True
     """
+    if not isinstance(model, Discretisation):
+        raise TypeError(f"model must be a Discretisation, got {type(model).__name__}")
+    f = check_real("frequency_scale", frequency_scale, minimum=0.0, strict=True)
     n = model.ndof
     if damping is None:
         return np.zeros((n, n))
     if isinstance(damping, Rayleigh):
-        f = float(frequency_scale)
         return (damping.a / f) * model.M + (damping.b * f) * model.K
     if isinstance(damping, ModalDamping):
         w2, phi = sla.eigh(model.K, model.M)

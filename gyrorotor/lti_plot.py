@@ -9,7 +9,7 @@ branches blue, unstable red, arrows in the direction of increasing gain).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import control
@@ -44,6 +44,16 @@ class ChannelResponse:
         ``|H|`` and unwrapped phase in degrees.
     frequency_unit, gain_unit : str
         Axis annotations.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gyrorotor import SYMMETRIC, statespace_family
+    >>> from gyrorotor.lti_plot import channel_response
+    >>> fam = statespace_family(SYMMETRIC, [0.5], n=6, inputs="F1", outputs="u1c,u2c")
+    >>> r = channel_response(fam, np.logspace(-1, 1, 50), "F1", ["u1c", "u2c"])
+    >>> r.peak.shape, r.labels
+    ((1, 2), ('gyrorotor W=0p5',))
     """
 
     omega: np.ndarray
@@ -61,7 +71,13 @@ class ChannelResponse:
         return self.magnitude.max(axis=-1)
 
     def plot(self, ax: Sequence[plt.Axes] | None = None) -> np.ndarray:
-        """Bode magnitude (top) and phase (bottom) per output; see :func:`channel_response_plot`."""
+        """Bode magnitude (top) and phase (bottom) per output; see :func:`channel_response_plot`.
+
+        Parameters
+        ----------
+        ax : sequence of Axes, optional
+            Magnitude and phase axes per output (default: a new figure).
+        """
         return channel_response_plot(self, ax=ax)
 
 
@@ -108,6 +124,18 @@ def channel_response(
     w = np.asarray(omega, dtype=float)
     if w.ndim != 1 or w.size == 0 or np.any(~np.isfinite(w)) or np.any(w <= 0):
         raise ValueError("omega is invalid: give a 1-D array of finite frequencies > 0")
+    if isinstance(systems, control.StateSpace):
+        systems = [systems]
+    elif isinstance(systems, Iterable) and not isinstance(systems, (str, dict)):
+        systems = list(systems)
+    if not systems or not all(isinstance(s, control.StateSpace) for s in systems):
+        raise TypeError(f"systems={systems!r} is invalid: give a non-empty list of StateSpace")
+    if isinstance(outputs, str) or len(outputs) == 0:
+        raise ValueError(f"outputs={outputs!r} is invalid: give a non-empty list of output names")
+    if labels is not None and (isinstance(labels, str) or len(labels) != len(systems)):
+        raise ValueError(
+            f"labels={labels!r} is invalid: give one label per system ({len(systems)})"
+        )
     mags, phases = [], []
     for sys in systems:
         if input not in sys.input_labels:
@@ -197,6 +225,16 @@ class RootLocus:
         The channel ``output -> input`` that is fed back.
     name : str
         System name.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from gyrorotor import ASYMMETRIC, to_statespace
+    >>> from gyrorotor.lti_plot import root_locus
+    >>> sys = to_statespace(ASYMMETRIC, 1.5, n=6, inputs="F2", outputs="u2c_dot", modes=4)
+    >>> r = root_locus(sys, np.linspace(0, 0.1, 5), "F2", "u2c_dot")
+    >>> r.loci.shape, bool(r.max_real[-1] < 0)  # velocity feedback damps
+    ((5, 8), True)
     """
 
     gains: np.ndarray
@@ -217,7 +255,13 @@ class RootLocus:
         return self.loci.real.max(axis=1)
 
     def plot(self, ax: plt.Axes | None = None) -> plt.Axes:
-        """Draw the locus; see :func:`root_locus_plot`."""
+        """Draw the locus; see :func:`root_locus_plot`.
+
+        Parameters
+        ----------
+        ax : Axes, optional
+            Axes to draw on (default: a new figure).
+        """
         return root_locus_plot(self, ax=ax)
 
 

@@ -19,7 +19,14 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 
-from .discretisation import Discretisation, Method, as_model, blas_single_thread, check_speed
+from .discretisation import (
+    Discretisation,
+    Method,
+    as_model,
+    blas_single_thread,
+    check_speed,
+    check_stations,
+)
 from .modal import (
     classify_stability,
     normalise_modes,
@@ -82,6 +89,13 @@ class Modes:
     -----
     Degenerate modes (the symmetric system at W = 0) are any combination of
     the two bending planes, so their orbit labels are arbitrary there.
+
+    Examples
+    --------
+    >>> from gyrorotor import SYMMETRIC, modes
+    >>> m = modes(SYMMETRIC, 1.5, n=10)
+    >>> m.frequencies[:2].round(3), m.direction[:2].tolist()  # Sec. 2.3.2
+    (array([0.358, 3.337]), ['forward', 'backward'])
     """
 
     speed: float
@@ -162,6 +176,38 @@ class Modes:
 
         return modes_plot(self, ax=ax, modes=modes)
 
+    def spans_plot(self, mode: int = 0, ax=None):
+        """Shape of one mode with its forward-orbit spans shaded (Fig. 2.6c); see
+        :func:`gyrorotor.orbits.spans_plot`.
+
+        Parameters
+        ----------
+        mode : int
+            Mode index (0 = lowest frequency).
+        ax : Axes, optional
+            Axes to draw on (default: a new figure).
+        """
+        from .orbits import spans_plot
+
+        return spans_plot(self, mode=mode, ax=ax)
+
+    def orbits_plot(self, mode: int = 0, stations=(1 / 3, 2 / 3, 1.0), ax=None):
+        """Orbits of one mode at beam stations (Fig. 2.9); see
+        :func:`gyrorotor.orbits.orbits_plot`.
+
+        Parameters
+        ----------
+        mode : int
+            Mode index (0 = lowest frequency).
+        stations : sequence of float
+            Stations x in [0, 1].
+        ax : array of Axes, optional
+            Axes to draw on (default: a new figure).
+        """
+        from .orbits import orbits_plot
+
+        return orbits_plot(self, mode=mode, stations=stations, ax=ax)
+
 
 def modes(
     system: BeamTipBody | Discretisation,
@@ -207,11 +253,9 @@ def modes(
     """
     W = check_speed(speed)
     model = as_model(system, method=method, n=n, elements=elements)
-    x = np.linspace(0.0, 1.0, 101) if grid is None else np.asarray(grid, dtype=float)
+    x = np.linspace(0.0, 1.0, 101) if grid is None else check_stations(grid, "grid")
     if x.ndim != 1 or x.size < 1:
         raise ValueError(f"grid must be a non-empty 1-D array of stations, got shape {x.shape}")
-    if not np.all(np.isfinite(x)) or x.min() < 0 or x.max() > 1:
-        raise ValueError("grid is invalid: stations must be finite and in [0, 1]")
     with blas_single_thread():
         lam, vec = model.eig(W)
         stability = classify_stability(lam, rtol)

@@ -14,6 +14,8 @@ import math
 import numbers
 from dataclasses import dataclass, fields
 
+from .discretisation import check_real
+
 __all__ = [
     "Circle",
     "CircularTube",
@@ -81,6 +83,9 @@ def cowper_box(depth: float, width: float, web: float, flange: float, poisson: f
     >>> round(cowper_box(1.0, 1.0, 0.1, 0.1, 0.3), 4)  # 160 (1.3) / (384 + 93.6)
     0.4355
     """
+    for name, value in (("depth", depth), ("width", width), ("web", web), ("flange", flange)):
+        check_real(name, value, minimum=0.0, strict=True)
+    check_real("poisson", poisson, minimum=0.0, maximum=0.5)
     m = width * flange / (depth * web)
     n = width / depth
     num = 10 * (1 + poisson) * (1 + 3 * m) ** 2
@@ -114,6 +119,10 @@ def cowper_hollow_circle(ratio: float, poisson: float) -> float:
     >>> round(cowper_hollow_circle(0.5, 0.325), 4)  # 12 mm / 6 mm tube
     0.6224
     """
+    check_real("ratio", ratio, minimum=0.0)
+    if ratio >= 1:
+        raise ValueError(f"ratio={ratio!r} is invalid: must be >= 0 and < 1 (inner / outer)")
+    check_real("poisson", poisson, minimum=0.0, maximum=0.5)
     m2 = ratio * ratio
     return 6 * (1 + poisson) * (1 + m2) ** 2 / (
         (7 + 6 * poisson) * (1 + m2) ** 2 + (20 + 12 * poisson) * m2
@@ -123,6 +132,13 @@ def cowper_hollow_circle(ratio: float, poisson: float) -> float:
 @dataclass(frozen=True)
 class RectangularTube:
     """Rectangular tube; outer and inner sizes along E1 and E2 in m.
+
+    Parameters
+    ----------
+    outer1, outer2 : float
+        Outer sizes along E1 and E2 in m.
+    inner1, inner2 : float
+        Inner sizes in m, each below the outer one.
 
     Examples
     --------
@@ -161,7 +177,13 @@ class RectangularTube:
         return (self.outer1 * self.outer2**3 - self.inner1 * self.inner2**3) / 12
 
     def shear_factors(self, poisson: float) -> tuple[float, float]:
-        """Cowper's thin-walled box factors ``(k13, k23)`` (midline dimensions)."""
+        """Cowper's thin-walled box factors ``(k13, k23)`` (midline dimensions).
+
+        Parameters
+        ----------
+        poisson : float
+            Poisson's ratio in [0, 0.5].
+        """
         h1, h2 = (self.outer1 + self.inner1) / 2, (self.outer2 + self.inner2) / 2
         t1, t2 = (self.outer1 - self.inner1) / 2, (self.outer2 - self.inner2) / 2
         # shear along E1: webs are the walls at +-X2 (thickness t2), flanges at +-X1
@@ -171,6 +193,11 @@ class RectangularTube:
 @dataclass(frozen=True)
 class Rectangle:
     """Solid rectangle; sizes along E1 and E2 in m.
+
+    Parameters
+    ----------
+    size1, size2 : float
+        Sizes along E1 and E2 in m, > 0.
 
     Examples
     --------
@@ -200,7 +227,13 @@ class Rectangle:
         return self.size1 * self.size2**3 / 12
 
     def shear_factors(self, poisson: float) -> tuple[float, float]:
-        """Cowper's rectangle factor ``10 (1+nu) / (12 + 11 nu)`` for both directions."""
+        """Cowper's rectangle factor ``10 (1+nu) / (12 + 11 nu)`` for both directions.
+
+        Parameters
+        ----------
+        poisson : float
+            Poisson's ratio in [0, 0.5].
+        """
         k = 10 * (1 + poisson) / (12 + 11 * poisson)
         return k, k
 
@@ -208,6 +241,11 @@ class Rectangle:
 @dataclass(frozen=True)
 class CircularTube:
     """Circular tube; outer and inner diameters in m.
+
+    Parameters
+    ----------
+    outer_diameter, inner_diameter : float
+        Diameters in m, ``0 < inner < outer``.
 
     Examples
     --------
@@ -242,7 +280,13 @@ class CircularTube:
         return self.I11
 
     def shear_factors(self, poisson: float) -> tuple[float, float]:
-        """Cowper's hollow-circle factor for both directions."""
+        """Cowper's hollow-circle factor for both directions.
+
+        Parameters
+        ----------
+        poisson : float
+            Poisson's ratio in [0, 0.5].
+        """
         k = cowper_hollow_circle(self.inner_diameter / self.outer_diameter, poisson)
         return k, k
 
@@ -250,6 +294,11 @@ class CircularTube:
 @dataclass(frozen=True)
 class Circle:
     """Solid circle; diameter in m.
+
+    Parameters
+    ----------
+    diameter : float
+        Diameter in m, > 0.
 
     Examples
     --------
@@ -278,7 +327,13 @@ class Circle:
         return self.I11
 
     def shear_factors(self, poisson: float) -> tuple[float, float]:
-        """Cowper's solid-circle factor for both directions."""
+        """Cowper's solid-circle factor for both directions.
+
+        Parameters
+        ----------
+        poisson : float
+            Poisson's ratio in [0, 0.5].
+        """
         k = cowper_hollow_circle(0.0, poisson)
         return k, k
 

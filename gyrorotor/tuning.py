@@ -32,7 +32,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from scipy.optimize import least_squares
 
-from .discretisation import Method, check_count, discretise
+from .discretisation import Discretisation, Method, check_count, discretise
 from .modes import critical_speeds
 from .params import BeamTipBody, PhysicalityWarning
 from .tuning_targets import (
@@ -74,6 +74,13 @@ class Design:
         Mass-centre offset d in m (None: half the body length).
     shear_factors : (float, float) or None
         ``(k13, k23)`` (None: Cowper's factors of the section).
+
+    Examples
+    --------
+    >>> from gyrorotor import Circle, Design, Material
+    >>> d = Design(Circle(0.01), 0.1, Material(2.1e11, 8.1e10, 7850.0))
+    >>> round(d.params().scales.frequency, 1)  # rad/s
+    1293.0
     """
 
     section: object
@@ -82,6 +89,12 @@ class Design:
     body: object | None = None
     offset: float | None = None
     shear_factors: tuple[float, float] | None = None
+
+    def __post_init__(self) -> None:
+        # validate now (from_geometry raises naming the field), not at tuning time
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", PhysicalityWarning)
+            self.params()
 
     def params(self) -> BeamTipBody:
         """Nondimensional parameters with SI scales (``BeamTipBody.from_geometry``)."""
@@ -121,17 +134,18 @@ def _params_of(design: BeamTipBody | Design) -> BeamTipBody:
     return design if isinstance(design, BeamTipBody) else design.params()
 
 
-def _frequencies(params: BeamTipBody, W: float, n: int, method: Method) -> np.ndarray:
-    lam = discretise(params, method=method, n=n).eigenvalues(W)
+def _frequencies(model: Discretisation, W: float) -> np.ndarray:
+    lam = model.eigenvalues(W)
     w = np.sort(lam.imag[lam.imag > 1e-12 * max(1.0, np.abs(lam).max())])
     return w
 
 
-def _achieved(target: Target, params: BeamTipBody, n: int, method: Method) -> float:
+def _achieved(target: Target, model: Discretisation) -> float:
+    params = model.params
     if isinstance(target, CriticalSpeedMargin):
-        wc = critical_speeds(params, n=n, method=method)
+        wc = critical_speeds(model)
         return float(wc[target.index - 1]) if wc.size >= target.index else math.inf
-    w = _frequencies(params, target.speed, n, method)
+    w = _frequencies(model, target.speed)
     if isinstance(target, ModeFrequency):
         if target.units == "nondimensional":
             return float(w[target.mode - 1])
@@ -166,17 +180,32 @@ class TuningResult:
     params : BeamTipBody
         Nondimensional parameters of the tuned design (validated).
     vary : tuple of str
-        Names varied; ``initial`` and ``values`` are their start and tuned values.
+        Names varied.
+    initial, values : tuple of float
+        Start and tuned values of the varied names.
     targets : tuple
-        The targets; ``achieved`` holds the tuned quantity of each (pair
-        difference, frequency or critical speed) and ``residuals`` the
-        scaled mismatch (relative to the pair's mean frequency for matching).
+        The targets.
+    achieved, residuals : tuple of float
+        The tuned quantity of each target (pair difference, frequency or
+        critical speed) and its scaled mismatch (relative to the pair's mean
+        frequency for matching).
+    tolerance : float
+        Largest accepted absolute residual.
     success : bool
         The optimiser converged and every residual is below ``tolerance``.
     message : str
-        The optimiser's message; ``nfev`` its function evaluations.
+        The optimiser's message.
+    nfev : int
+        Its number of function evaluations.
     speeds, before, after : ndarray
         First four frequencies versus speed before and after tuning (for the plot).
+
+    Examples
+    --------
+    >>> from gyrorotor import ASYMMETRIC, ModeMatch, tune
+    >>> result = tune(ASYMMETRIC, ModeMatch(), vary=["alpha"], n=8)
+    >>> result.success, round(result.params.alpha, 3)  # near 1: nu22 differs from nu11
+    (True, 1.003)
     """
 
     start: BeamTipBody | Design
@@ -211,7 +240,13 @@ class TuningResult:
         return "\n".join(lines)
 
     def plot(self, ax: plt.Axes | None = None) -> plt.Axes:
-        """Frequencies versus speed before and after; see :func:`tuning_plot`."""
+        """Frequencies versus speed before and after; see :func:`tuning_plot`.
+
+        Parameters
+        ----------
+        ax : Axes, optional
+            Axes to draw on (default: a new figure).
+        """
         return tuning_plot(self, ax=ax)
 
 
@@ -252,10 +287,10 @@ def tuning_plot(result: TuningResult, ax: plt.Axes | None = None) -> plt.Axes:
     return ax
 
 
-def _campbell(params: BeamTipBody, speeds: np.ndarray, n: int, method: Method) -> np.ndarray:
+def _campbell(model: Discretisation, speeds: np.ndarray) -> np.ndarray:
     out = np.full((speeds.size, 4), np.nan)
     for i, W in enumerate(speeds):
-        w = _frequencies(params, float(W), n, method)[:4]
+        w = _frequencies(model, float(W))[:4]
         out[i, : w.size] = w
     return out
 
@@ -336,11 +371,11 @@ def tune(
                 f"bounds[{name!r}]=({lo[i]!r}, {hi[i]!r}) are invalid: need low < high "
                 f"with the start value {x0[i]!r} inside"
             )
-    base = _params_of(start)
+    base = discretise(_params_of(start), method=method, n=n)
     scales = []
     for t in targets:
         if isinstance(t, (ModeMatch, FrequencySplit)):
-            w = _frequencies(base, t.speed, n, method)
+            w = _frequencies(base, t.speed)
             if w.size < 2 * t.pair:
                 raise ValueError(f"{t!r}: the model has only {w.size} oscillating modes")
             mean = 0.5 * (w[2 * t.pair - 2] + w[2 * t.pair - 1])
@@ -358,9 +393,9 @@ def tune(
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", PhysicalityWarning)
             params = _params_of(build(x))
+        model = discretise(params, method=method, n=n)  # one assembly for all targets
         return np.array(
-            [_residual(t, _achieved(t, params, n, method), s)
-             for t, s in zip(targets, scales, strict=True)]
+            [_residual(t, _achieved(t, model), s) for t, s in zip(targets, scales, strict=True)]
         )
 
     width = np.where(np.isfinite(hi - lo), hi - lo, np.maximum(np.abs(x0), 1.0))
@@ -370,8 +405,9 @@ def tune(
     )
     design = build(fit.x)
     params = _params_of(design)  # validated; warns PhysicalityWarning if unphysical
-    final = residuals(fit.x)
-    achieved = tuple(_achieved(t, params, n, method) for t in targets)
+    model = discretise(params, method=method, n=n)
+    achieved = tuple(_achieved(t, model) for t in targets)
+    final = [_residual(t, v, s) for t, v, s in zip(targets, achieved, scales, strict=True)]
     grid = np.linspace(0.0, 1.2 * max([1.0, *(getattr(t, "speed", 0.0) for t in targets)]), 25)
     return TuningResult(
         start=start,
@@ -388,6 +424,6 @@ def tune(
         message=str(fit.message),
         nfev=int(fit.nfev),
         speeds=grid,
-        before=_campbell(base, grid, n, method),
-        after=_campbell(params, grid, n, method),
+        before=_campbell(base, grid),
+        after=_campbell(model, grid),
     )
