@@ -93,7 +93,7 @@ from .feedback import (  # noqa: E402
     pd_design,
     simulate_closed_loop,
 )
-from .fitting import FitResult, drucker_check, fit  # noqa: E402
+from .fitting import FitResult, drucker_check, fit, nominal_stress  # noqa: E402
 from .optimal import (  # noqa: E402
     OptimalVoltage,
     equilibrium_voltage,
@@ -111,6 +111,7 @@ __all__ += [
     "OptimalVoltage",
     "PDController",
     "drucker_check",
+    "nominal_stress",
     "equilibrium_voltage",
     "fit",
     "naive_step",

@@ -311,8 +311,53 @@ def _snaps(material, chi, stretch_max):
     return st[0], st[1], sb[0], sb[1]
 
 
+def nominal_stress(material, stretch, mode: Mode) -> np.ndarray:
+    """Nominal stress over mu in a homogeneous material test (incompressible, plane stress).
+
+    The stress the ``stress=`` data of :func:`fit` are compared with (times the
+    shear modulus): uniaxial tension, equibiaxial tension, or pure shear
+    (the second in-plane stretch held at 1), from the energy by casadi AD.
+
+    Parameters
+    ----------
+    material : Material
+        Any library material.
+    stretch : array_like
+        Stretches along the loading direction (> 0, inside the lock-up).
+    mode : {"uniaxial", "equibiaxial", "pure_shear"}
+        Loading of the test.
+
+    Returns
+    -------
+    ndarray
+        Nominal stress over mu, one value per stretch.
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> lam = np.array([1.0, 2.0])
+    >>> nominal_stress(m.NeoHookean(), lam, "uniaxial")   # lam - lam^-2
+    array([0.  , 1.75])
+    """
+    from .hyperelastic import Material
+
+    if not isinstance(material, Material):
+        raise TypeError(f"material must be a membrane.Material, got {material!r}")
+    if mode not in _MODES:
+        raise ValueError(f"mode must be one of {_MODES}, got {mode!r}")
+    lam = _array("stretch", stretch, positive=True)
+    excess = invariant_excess(lam, mode)
+    if np.any(excess >= material.lockup_invariant):
+        i = int(np.flatnonzero(excess >= material.lockup_invariant)[0])
+        raise ValueError(
+            f"stretch {lam[i]!r} at index {i} is at or past the lock-up of "
+            f"{type(material).__name__} in {mode} loading (I1 - 3 = {excess[i]:.6g} >= "
+            f"Jm = {material.lockup_invariant:.6g})"
+        )
+    return np.asarray(_nominal_stress(material, lam, mode), dtype=float)
+
+
 def _nominal_stress(material, lam: np.ndarray, mode: str) -> np.ndarray:
-    """Nominal stress over mu along a homogeneous test (incompressible, plane stress)."""
     if mode == "equibiaxial":
         return material.stresses(lam, lam)[0]
     if mode == "uniaxial":
