@@ -175,22 +175,44 @@ def _solve(rm: ResidualModel, x0, bounds, fit_mu, max_nfev) -> dict:
     return out
 
 
+def _covariance(rm, q, r, J, fit_mu) -> np.ndarray:
+    """``s^2 Z (Z^T J^T J Z)^-1 Z^T`` on the constraint manifold, with column scaling.
+
+    The columns of ``J`` span many decades (``lam^alpha``, ``(I1 - 3)^k``), so the
+    inverse is taken from the SVD of the column-scaled reduced Jacobian, never from
+    ``J^T J`` (whose cutoff would discard all but the stiffest direction and report
+    vanishing errors).  A direction the data do not determine (singular value below
+    ``n eps`` of the largest) gives an infinite standard error to every parameter
+    that moves along it.
+    """
+    scale = np.linalg.norm(J, axis=0)
+    scale = np.where(scale > 0, scale, 1.0)
+    Js = J / scale
+    if rm.constrained and not fit_mu:
+        # null space of the constraint gradient in the scaled variables y = scale * q
+        _, g = rm.constraint(q)
+        Q, _ = np.linalg.qr((g / scale).reshape(-1, 1), mode="complete")
+        Z = Q[:, 1:]
+    else:
+        Z = np.eye(J.shape[1])
+    dof = r.size - Z.shape[1]
+    s2 = float(r @ r) / dof if dof > 0 else np.nan
+    _, sv, Vt = np.linalg.svd(Js @ Z, full_matrices=False)
+    ok = sv > max(Js.shape) * np.finfo(float).eps * (sv[0] if sv.size else 0.0)
+    W = Z @ Vt.T  # right singular directions in the scaled parameter space
+    cov = s2 * (W[:, ok] / sv[ok] ** 2) @ W[:, ok].T
+    loose = np.any(np.abs(W[:, ~ok]) > 1e-8, axis=1)
+    cov[loose, :] = np.inf
+    cov[:, loose] = np.inf
+    return cov / np.outer(scale, scale)
+
+
 def finish(template, rm, q, fit_mu, has_linear, shear_modulus):
     """Build the fitted material (normalised if mu was fitted) and the standard errors."""
     names = rm.names
     values = dict(zip(names, q, strict=True))
     r, J = rm(q)
-    # reduced Jacobian on the constraint manifold (null space of the constraint gradient)
-    if rm.constrained and not fit_mu:
-        _, g = rm.constraint(q)
-        Q, _ = np.linalg.qr(g.reshape(-1, 1), mode="complete")
-        Z = Q[:, 1:]
-    else:
-        Z = np.eye(len(names))
-    Jz = J @ Z
-    dof = r.size - Jz.shape[1]
-    s2 = float(r @ r) / dof if dof > 0 else np.nan
-    cov = s2 * Z @ np.linalg.pinv(Jz.T @ Jz) @ Z.T
+    cov = _covariance(rm, q, r, J, fit_mu)
     se = np.sqrt(np.clip(np.diag(cov), 0.0, None))
     stderr = dict(zip(names, se.tolist(), strict=True))
     params = {n: float(v) for n, v in values.items() if n != "scale"}

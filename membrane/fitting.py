@@ -56,7 +56,9 @@ class FitResult:
     residuals : ndarray
         Eq. 5.26 residuals (voltage data) or stress residuals, in the data's units.
     stderr : dict
-        Standard error of each fitted parameter (and ``shear_modulus`` if fitted).
+        Standard error of each fitted parameter (and ``shear_modulus`` if fitted),
+        from the column-scaled Jacobian on the consistency manifold; ``inf`` for a
+        parameter the data do not determine.
     solver : dict
         Solver report (method, status, message, evaluations, starts, condition).
     chi : float or None

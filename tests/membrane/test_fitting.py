@@ -293,3 +293,58 @@ def test_fig_5_7_four_terms_improve_on_three_near_lockup(cls):
     three, four = (fit(cls(n_terms=n), phi=phi, stretch=lam, chi=CHI) for n in (3, 4))
     assert four.rms < three.rms / 5
     assert four.relative_rms < 1e-3
+
+
+# ---- standard errors of badly scaled models (columns spanning many decades) ----
+def test_yeoh_12_standard_errors_match_monte_carlo():
+    # homoscedastic noise on the Eq. 5.26 residual, linear model: stderr is the exact
+    # spread.  The columns (I1 - 3)^k span ~25 decades up to stretch 8; an inverse of
+    # J^T J with a relative cutoff used to report 0 for xi2 and ~1e-30 for the others.
+    lam, phi = gent_voltage_data(8.0)
+    truth = fit(m.Yeoh(n_terms=12), phi=phi, stretch=lam, chi=CHI).material
+    clean = truth.material_function(lam)
+    rng = np.random.default_rng(3)
+    fits = [fit(m.Yeoh(n_terms=12), stretch=lam, chi=CHI,
+                phi=np.sqrt((clean + 1e-3 * rng.normal(size=lam.size) - 2 * CHI)
+                            / (2 * lam**3))) for _ in range(60)]
+    spread = np.std([f.material.xi for f in fits], axis=0, ddof=1)
+    reported = np.mean([[f.stderr[f"xi{k + 1}"] for k in range(12)] for f in fits], axis=0)
+    assert reported[0] == 0.0  # xi1 = 1/2 is fixed by the consistency condition
+    # measured spread/stderr 1.10..1.20 here (1.01..1.06 with 300 samples, another seed);
+    # the sampling error of a std from 60 samples is ~9 %
+    np.testing.assert_allclose(spread[1:] / reported[1:], 1.0, atol=0.3)
+
+
+@pytest.mark.parametrize("template, stretch_max", [(m.Yeoh(n_terms=12), 8.0),
+                                                   (m.Ogden(n_terms=4), 8.0)],
+                         ids=["Yeoh12", "Ogden4"])
+def test_standard_errors_respect_the_cauchy_schwarz_bound(template, stretch_max):
+    # var(p_i) = s^2 e_i^T Z (Z^T J^T J Z)^-1 Z^T e_i >= s^2 |w|^4 / |J Z w|^2, w = Z^T e_i,
+    # a bound that needs no matrix inverse (Fig. 5.6 / 5.7 fits near the lock-up)
+    from scipy.linalg import null_space
+
+    from membrane.lsq import ResidualModel
+
+    lam, phi = gent_voltage_data(stretch_max)
+    res = fit(template, phi=phi, stretch=lam, chi=CHI)
+    names = list(res.material.parameters)
+    q = np.array([res.material.parameters[n] for n in names])
+    rm = ResidualModel(template, lam, 2 * phi**2 * lam**3 + 2 * CHI, "voltage", names)
+    r, J = rm(q)
+    Z = null_space(rm.constraint(q)[1].reshape(1, -1))
+    s2 = float(r @ r) / (r.size - Z.shape[1])
+    for i, name in enumerate(names):
+        w = Z[i]
+        if not np.any(w):  # fixed by the constraint (Yeoh xi1 = 1/2)
+            assert res.stderr[name] == 0.0
+            continue
+        bound = s2 * float(w @ w) ** 2 / float(np.sum((J @ Z @ w) ** 2))
+        assert res.stderr[name] ** 2 >= bound * (1 - 1e-6), name
+        assert np.isfinite(res.stderr[name]), name
+
+
+def test_undetermined_parameters_get_infinite_standard_error():
+    # six points at one stretch determine one combination of xi2 and xi3, not both
+    lam = np.full(6, 2.0)
+    res = fit(m.Yeoh(n_terms=3), phi=voltage_data(GENT, lam), stretch=lam, chi=CHI)
+    assert res.stderr == {"xi1": 0.0, "xi2": np.inf, "xi3": np.inf}
