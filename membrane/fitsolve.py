@@ -207,6 +207,15 @@ def _covariance(rm, q, r, J, fit_mu) -> np.ndarray:
     return cov / np.outer(scale, scale)
 
 
+def _propagated_variance(D: np.ndarray, cov: np.ndarray) -> np.ndarray:
+    """``diag(D cov D^T)``, infinite where ``D`` touches an undetermined parameter."""
+    loose = ~np.isfinite(np.diag(cov))
+    finite = np.where(np.outer(~loose, ~loose), cov, 0.0)
+    var = np.einsum("ij,jk,ik->i", D, finite, D)
+    var[np.any(D[:, loose] != 0, axis=1)] = np.inf
+    return var
+
+
 def finish(template, rm, q, fit_mu, has_linear, shear_modulus):
     """Build the fitted material (normalised if mu was fitted) and the standard errors."""
     names = rm.names
@@ -229,7 +238,7 @@ def finish(template, rm, q, fit_mu, has_linear, shear_modulus):
                 if is_linear(n):
                     D[i] = D[i] / mu_fit - q[i] * gmu / mu_fit**2
             D = np.vstack([D, gmu])
-            se_p = np.sqrt(np.clip(np.diag(D @ cov @ D.T), 0.0, None))
+            se_p = np.sqrt(np.clip(_propagated_variance(D, cov), 0.0, None))
             stderr = dict(zip([*names, "shear_modulus"], se_p.tolist(), strict=True))
         else:
             mu_fit = float(values["scale"])

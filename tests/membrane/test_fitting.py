@@ -348,3 +348,8 @@ def test_undetermined_parameters_get_infinite_standard_error():
     lam = np.full(6, 2.0)
     res = fit(m.Yeoh(n_terms=3), phi=voltage_data(GENT, lam), stretch=lam, chi=CHI)
     assert res.stderr == {"xi1": 0.0, "xi2": np.inf, "xi3": np.inf}
+    # with the shear modulus fitted too (delta method): infinite, never NaN
+    for template in (m.Yeoh(n_terms=3), m.Gent(), m.Ogden(n_terms=1)):
+        res = fit(template, stretch=lam, stress=stress_data(GENT, lam, "uniaxial", 1e4),
+                  mode="uniaxial")
+        assert all(v == np.inf for v in res.stderr.values()), res.stderr
