@@ -141,7 +141,9 @@ def _material(args):
     cls = getattr(m, MATERIALS[key])
     if args.terms is not None and key not in SERIES:
         raise CliError(f"--terms applies to {', '.join(SERIES)}, not {key}")
-    template = cls(n_terms=args.terms) if key in SERIES and args.terms else cls()
+    if args.terms is not None and args.terms < 1:
+        raise CliError(f"--terms must be >= 1, got {args.terms}")
+    template = cls(n_terms=args.terms) if args.terms is not None else cls()
     if args.physical and args.material is None:
         template = m.VHB4910.material
     values = {}
@@ -160,6 +162,9 @@ def _membrane(args):
     if args.physical:
         if args.chi is not None:
             raise CliError("--chi and --physical exclude each other (give --prestretch/--load-n)")
+        if args.eta != 0.0:
+            raise CliError("--eta and --physical exclude each other (eta = H0/R0 from "
+                           "--thickness-mm and --radius-mm)")
         v = m.VHB4910
         return m.CircularMembrane.from_physical(
             mat, v.shear_modulus, v.permittivity, v.density, thickness=args.thickness_mm * 1e-3,
@@ -258,16 +263,19 @@ def _cmd_simulate(args, mem):
 def _read_csv(path: str) -> dict[str, np.ndarray]:
     try:
         with open(path, newline="") as fh:
-            reader = csv.DictReader(fh)
-            if not reader.fieldnames:
-                raise CliError(f"{path}: empty file (a header line is required)")
-            fields = [f.strip() for f in reader.fieldnames]
-            cols: dict[str, list[float]] = {f: [] for f in fields}
-            for i, row in enumerate(reader, start=2):
-                for key, value in zip(fields, row.values(), strict=False):
-                    cols[key].append(_number(str(value).strip(), f"{path} line {i} column {key}"))
+            rows = [r for r in csv.reader(fh) if r]  # blank lines are skipped
     except OSError as err:
         raise CliError(f"cannot read {path}: {err.strerror}") from None
+    if not rows:
+        raise CliError(f"{path}: empty file (a header line is required)")
+    fields = [f.strip() for f in rows[0]]
+    cols: dict[str, list[float]] = {f: [] for f in fields}
+    for i, row in enumerate(rows[1:], start=2):
+        if len(row) != len(fields):
+            raise CliError(f"{path} line {i}: {len(row)} values, the header has "
+                           f"{len(fields)} columns")
+        for key, value in zip(fields, row, strict=True):
+            cols[key].append(_number(value.strip(), f"{path} line {i} column {key}"))
     return {k: np.asarray(v) for k, v in cols.items()}
 
 
@@ -320,6 +328,22 @@ def _cmd_optimize(args, mem):
     summary = {"T": res.T, "success": res.success, "status": res.status,
                "terminal_error": res.terminal_error}
     return (rows, summary), res.plot() if args.plot else None
+
+
+def _check_plot_path(path: str) -> None:
+    """Reject an unknown figure format or a missing folder before any computation."""
+    import os
+
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    ext = os.path.splitext(path)[1].lstrip(".").lower()
+    formats = FigureCanvasBase.get_supported_filetypes()
+    if ext not in formats:
+        raise CliError(f"--plot {path!r}: unknown figure format {ext!r}; use one of "
+                       f"{', '.join(sorted(formats))}")
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        raise CliError(f"--plot {path!r}: folder {folder} does not exist")
 
 
 def _axes():
@@ -376,15 +400,17 @@ def main(argv: list[str] | None = None, out=None) -> int:
 
     Examples
     --------
-    >>> main(["folds", "--chi", "1", "--csv"])  # doctest: +SKIP
+    >>> main(["folds", "--chi", "1", "--csv"])  # doctest: +ELLIPSIS
     kind,phi,stretch
-    snap-through,0.36899...,1.7708...
+    snap-through,0.36899...,1.7703...
     snap-back,0.22407...,5.7174...
     0
     """
     out = sys.stdout if out is None else out
     try:
         args = _parser().parse_args(argv)
+        if args.plot:
+            _check_plot_path(args.plot)
         mem = _membrane(args)
         result, fig = COMMANDS[args.command](args, mem)
         rows, summary = result if isinstance(result, tuple) else (result, None)
@@ -392,7 +418,10 @@ def main(argv: list[str] | None = None, out=None) -> int:
         _emit(args, rows, summary, buffer)
         out.write(buffer.getvalue())
         if args.plot:
-            fig.figure.savefig(args.plot, dpi=120, bbox_inches="tight")
+            try:
+                fig.figure.savefig(args.plot, dpi=120, bbox_inches="tight")
+            except OSError as err:
+                raise CliError(f"cannot write {args.plot}: {err.strerror or err}") from None
     except CliError as err:
         print(f"membrane: error: {err}", file=sys.stderr)
         return 2

@@ -118,6 +118,12 @@ def test_optimize_json():
         (["simulate", "--phi", "0.1", "--t-final", "-1"], "t_final"),
         (["optimize", "--target", "9.5"], "lock-up"),
         (["nonsense"], "invalid choice"),
+        (["equilibria", "--material", "yeoh", "--terms", "0", "--phi", "0.1"],
+         "--terms must be >= 1"),
+        (["folds", "--physical", "vhb4910", "--prestretch", "2", "--eta", "0.2"],
+         "--eta and --physical"),
+        (["folds", "--plot", "fig.xyz"], "unknown figure format 'xyz'"),
+        (["folds", "--plot", "/nonexistent/folder/fig.png"], "does not exist"),
     ],
 )
 def test_bad_arguments_one_line_exit_2(argv, match, capsys):
@@ -137,3 +143,41 @@ def test_fit_csv_errors(tmp_path, capsys):
     nocol.write_text("lam,y\n1.5,0.2\n")
     assert run(["fit", str(nocol)])[0] == 2
     assert "'stretch' column" in capsys.readouterr().err
+
+
+def test_fit_csv_row_length_must_match_header(tmp_path, capsys):
+    for text, count in (("stretch,phi\n1.5,0.2\n2.0,0.3,9\n", 3), ("stretch,phi\n1.5\n", 1)):
+        path = tmp_path / "rows.csv"
+        path.write_text(text)
+        assert run(["fit", str(path), "--chi", "1"])[0] == 2
+        err = capsys.readouterr().err
+        assert f"{count} values, the header has 2 columns" in err and err.count("\n") == 1
+
+
+def test_bad_plot_path_is_rejected_before_any_output(capsys):
+    status, text = run(["folds", "--chi", "1", "--plot", "out.xyz"])
+    assert status == 2 and text == ""
+
+
+def test_unwritable_plot_is_one_line(tmp_path, capsys, monkeypatch):
+    import matplotlib.figure
+
+    def refuse(*_args, **_kwargs):
+        raise PermissionError(13, "Permission denied")
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", refuse)
+    assert run(["folds", "--chi", "1", "--plot", str(tmp_path / "f.png")])[0] == 2
+    err = capsys.readouterr().err
+    assert err.startswith("membrane: error: cannot write") and "Permission denied" in err
+
+
+def test_terms_and_sweep_progress_bar(monkeypatch, capsys):
+    # --terms N builds the N-term template; a sweep shows a tqdm bar on a terminal
+    status, text = run(["folds", "--material", "yeoh", "--terms", "1", "--json"])
+    one = m.folds(m.CircularMembrane(m.Yeoh(n_terms=1), chi=1.0))
+    assert status == 0
+    assert [r["phi"] for r in json.loads(text)["rows"]] == pytest.approx([f.phi for f in one])
+    monkeypatch.setattr("sys.stderr.isatty", lambda: True, raising=False)
+    status, text = run(["equilibria", "--chi", "1", "--phi", "0:0.3:4", "--csv"])
+    assert status == 0 and len(text.splitlines()) > 4
+    assert "equilibria:" in (err := capsys.readouterr().err) and "/4 [" in err
