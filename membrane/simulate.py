@@ -111,7 +111,28 @@ def _positive(name: str, value: Any) -> float:
     return value
 
 
-def _samples(phi: Any, n_points: int, t_final: float) -> tuple[np.ndarray, np.ndarray]:
+def _times(times: Any, t_final: float) -> np.ndarray:
+    try:
+        t = np.asarray(times, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"simulate: times must be real numbers, got {times!r}") from None
+    if t.ndim != 1 or t.size < 2:
+        raise ValueError(f"simulate: times must be a 1-D grid of at least 2 values, got shape "
+                         f"{t.shape}")
+    if not np.all(np.isfinite(t)) or not np.all(np.diff(t) > 0):
+        raise ValueError(f"simulate: times must be finite and strictly increasing, got {times!r}")
+    if t[0] != 0.0 or not math.isclose(t[-1], t_final, rel_tol=1e-12, abs_tol=0.0):
+        raise ValueError(f"simulate: times must run from 0 to t_final = {t_final:.6g}, got "
+                         f"{t[0]:.6g} .. {t[-1]:.6g}")
+    t[-1] = t_final
+    return t
+
+
+def _samples(phi: Any, n_points: int, t_final: float,
+             times: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    if times is not None and (callable(phi) or np.ndim(phi) == 0):
+        raise TypeError("simulate: times needs phi as samples (one per time), got "
+                        f"{type(phi).__name__}")
     if callable(phi):
         t = np.linspace(0.0, t_final, n_points)
         values = np.empty(n_points)
@@ -136,7 +157,10 @@ def _samples(phi: Any, n_points: int, t_final: float) -> tuple[np.ndarray, np.nd
             raise ValueError(f"phi samples must be 1-dimensional, got shape {values.shape}")
         if values.size < 2:
             raise ValueError(f"phi samples need at least 2 values, got {values.size}")
-        t = np.linspace(0.0, t_final, values.size)
+        t = np.linspace(0.0, t_final, values.size) if times is None else times
+        if values.size != t.size:
+            raise ValueError(f"simulate: phi has {values.size} samples but times has "
+                             f"{t.size}")
     bad = np.flatnonzero(~np.isfinite(values))
     if bad.size:
         raise ValueError(
@@ -153,6 +177,7 @@ def simulate(
     n_points: int = 1001,
     rtol: float = 1e-10,
     atol: float = 1e-12,
+    times: Sequence[float] | np.ndarray | None = None,
 ) -> SimulationResult:
     """Integrate Eq. 5.7 with CVODES (casadi).
 
@@ -163,7 +188,9 @@ def simulate(
     phi : float, callable or array_like
         Voltage: a constant (step at tau = 0), a function ``phi(tau)`` sampled
         at the ``n_points`` output times, or samples on the uniform grid
-        ``linspace(0, t_final, len(phi))``; linear between samples.
+        ``linspace(0, t_final, len(phi))`` (or at ``times``); linear between samples.
+        A callable is sampled at the output times: choose ``n_points`` fine enough
+        for its variation.
     t_final : float
         Final nondimensional time (> 0).
     x0 : (float, float), optional
@@ -172,6 +199,9 @@ def simulate(
         Number of output points (ignored for sampled ``phi``).
     rtol, atol : float
         CVODES tolerances.
+    times : array_like, optional
+        Sample times of ``phi`` samples on a non-uniform grid (strictly increasing,
+        from 0 to ``t_final``); they are also the output times.
 
     Returns
     -------
@@ -190,7 +220,8 @@ def simulate(
     n_points = integer("simulate", "n_points", n_points, minimum=2)
     _positive("rtol", rtol)
     _positive("atol", atol)
-    t, values = _samples(phi, n_points, t_final)
+    grid = None if times is None else _times(times, t_final)
+    t, values = _samples(phi, n_points, t_final, grid)
     if x0 is None:
         x0 = np.array([membrane.prestretch, 0.0])
     try:

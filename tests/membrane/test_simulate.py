@@ -105,3 +105,34 @@ def test_bad_simulation_arguments():
         m.simulate(GENT, "0.1", t_final=1.0)
     with pytest.raises(ValueError, match="no snap-through"):
         m.dynamic_snap_through(m.CircularMembrane(m.Gent(), chi=4.0))
+
+
+def test_samples_on_a_non_uniform_time_grid():
+    # issue 5: "samples on a time grid"; a ramp is exact for piecewise-linear samples
+    times = np.array([0.0, 0.5, 1.0, 3.0, 10.0])
+    res = m.simulate(GENT, 0.03 * times, 10.0, times=times)
+    ref = m.simulate(GENT, lambda t: 0.03 * t, 10.0, n_points=201)
+    np.testing.assert_array_equal(res.t, times)
+    np.testing.assert_allclose(res.stretch, np.interp(times, ref.t, ref.stretch), rtol=1e-8)
+    # a step held from tau = 3: the grid puts the jump exactly where it is
+    step = m.simulate(GENT, [0.0, 0.0, 0.2, 0.2], 10.0, times=[0.0, 3.0, 3.0 + 1e-9, 10.0])
+    late = m.simulate(GENT, 0.2, 7.0, n_points=2)
+    assert step.stretch[-1] == pytest.approx(late.stretch[-1], abs=1e-6)
+
+
+@pytest.mark.parametrize(
+    ("phi", "times", "exc", "match"),
+    [
+        ([0.0, 0.1, 0.2], [0.0, 2.0, 1.0], ValueError, "strictly increasing"),
+        ([0.0, 0.1, 0.2], [0.5, 1.0, 2.0], ValueError, "from 0 to t_final"),
+        ([0.0, 0.1, 0.2], [0.0, 1.0, 1.5], ValueError, "from 0 to t_final"),
+        ([0.0, 0.1, 0.2], [0.0, 2.0], ValueError, "3 samples but times has 2"),
+        ([0.0, 0.1], [0.0, np.nan], ValueError, "finite"),
+        (0.1, [0.0, 2.0], TypeError, "times needs phi as samples"),
+        (lambda t: 0.1, [0.0, 2.0], TypeError, "times needs phi as samples"),
+        ([0.0, np.nan], [0.0, 2.0], ValueError, r"phi must be finite.*tau = 2"),
+    ],
+)
+def test_bad_time_grid(phi, times, exc, match):
+    with pytest.raises(exc, match=match):
+        m.simulate(GENT, phi, t_final=2.0, times=times)
