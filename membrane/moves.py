@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .equilibria import Equilibrium
+from .equilibria import Equilibrium, _check_membrane
 from .lti import natural_frequency
 from .simulate import simulate
 
@@ -52,6 +52,7 @@ def equilibrium_voltage(membrane, stretch: float) -> float:
     >>> round(equilibrium_voltage(mem, mem.prestretch), 6)
     0.0
     """
+    membrane = _check_membrane(membrane)
     lam = _finite_positive("stretch", stretch, allow_none=False)
     if lam <= 1.0:
         raise ValueError(f"stretch must be > 1, got {lam}")
@@ -76,8 +77,15 @@ def _omega(membrane, stretch: float, phi: float | None = None) -> float:
 
 
 def _as_rest_state(membrane, point, name: str) -> tuple[float, float]:
+    membrane = _check_membrane(membrane)
     if hasattr(point, "stretch") and hasattr(point, "phi"):
-        return float(point.stretch), float(point.phi)
+        lam, phi = float(point.stretch), float(point.phi)
+        res = float(membrane.equilibrium_residual(lam, phi)) if np.isfinite(lam + phi) and \
+            lam > 0 else np.nan
+        if not abs(res) <= 1e-8 * max(1.0, abs(membrane.chi)):
+            raise ValueError(f"{name}: {point!r} is not an equilibrium of this membrane "
+                             f"(residual {res:.3g})")
+        return lam, phi
     if isinstance(point, bool) or not isinstance(point, (int, float, np.floating, np.integer)):
         raise TypeError(f"{name} must be an Equilibrium or a stretch, got {point!r}")
     try:

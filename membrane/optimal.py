@@ -24,6 +24,8 @@ from typing import Literal
 import casadi as ca
 import numpy as np
 
+from ._checks import integer
+from .equilibria import _check_membrane
 from .moves import (
     _as_rest_state,
     _finite_positive,
@@ -212,6 +214,8 @@ def optimal_voltage(
     >>> res.success and res.terminal_error < 1e-4
     True
     """
+    membrane = _check_membrane(membrane)
+    max_iter = integer("optimal_voltage", "max_iter", max_iter, minimum=1)
     if transcription is None:
         transcription = DirectCollocation(N=50)
     if not isinstance(transcription, (DirectCollocation, MultipleShooting)):

@@ -20,6 +20,9 @@ PERIOD = 2 * np.pi / m.natural_frequency(MEM, REST)
 TARGET_SMALL = 1.5  # small-stretch branch (snap-through at 1.77)
 TARGET_LARGE = 6.0  # large-stretch branch (snap-back at 5.72)
 
+#: an equilibrium of another membrane (chi = 2): not a rest state of MEM
+FOREIGN = m.equilibria(m.CircularMembrane(m.Gent(Jm=138.8), chi=2.0), 0.1)[0]
+
 TRANSCRIPTIONS = [DirectCollocation(N=20), MultipleShooting(N=20, substeps=4)]
 
 
@@ -133,6 +136,9 @@ def test_result_pickles_and_plots(rest_to_rest):
         (dict(breakdown_field=1e8), ValueError, "from_physical"),
         (dict(stretch_max=1.4), ValueError, "exceeds stretch_max"),
         (dict(slew_rate=float("nan")), ValueError, "slew_rate must be finite"),
+        (dict(target=FOREIGN), ValueError, "target: .* not an equilibrium of this membrane"),
+        (dict(max_iter=0), ValueError, "max_iter must be an int >= 1"),
+        (dict(max_iter=2.5), TypeError, "max_iter must be an int"),
     ],
 )
 def test_bad_arguments_raise(kwargs, error, match):
@@ -151,3 +157,14 @@ def test_bad_arguments_raise(kwargs, error, match):
 def test_bad_transcriptions_raise(make, match):
     with pytest.raises((ValueError, TypeError), match=match):
         make()
+
+
+def test_membrane_and_start_are_checked():
+    with pytest.raises(TypeError, match="membrane must be a CircularMembrane"):
+        optimal_voltage("gent", REST, TARGET_SMALL, T=PERIOD)
+    with pytest.raises(ValueError, match="start: .* not an equilibrium of this membrane"):
+        optimal_voltage(MEM, FOREIGN, TARGET_SMALL, T=PERIOD)
+    with pytest.raises(ValueError, match="start: .* not an equilibrium of this membrane"):
+        naive_step(MEM, FOREIGN, TARGET_SMALL, 1.0)
+    with pytest.raises(TypeError, match="membrane must be a CircularMembrane"):
+        equilibrium_voltage(None, 1.5)
