@@ -397,6 +397,12 @@ def drucker_check(material, stretch_max: float, n: int = 400):
     >>> drucker_check(m.NeoHookean(), 5.0)[0]
     True
     """
+    from ._checks import integer
+    from .hyperelastic import Material
+
+    if not isinstance(material, Material):
+        raise TypeError(f"drucker_check: material must be a membrane.Material, got {material!r}")
+    n = integer("drucker_check", "n", n, minimum=2)
     hi_req = float(stretch_max)
     if not np.isfinite(hi_req) or hi_req <= 1:
         raise ValueError(f"stretch_max must be finite and > 1, got {stretch_max!r}")

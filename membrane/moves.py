@@ -115,6 +115,9 @@ def oscillation_amplitude(stretch) -> float:
     s = np.asarray(stretch, dtype=float)
     if s.size == 0:
         raise ValueError("stretch history is empty")
+    if not np.all(np.isfinite(s)):
+        i = int(np.flatnonzero(~np.isfinite(s))[0])
+        raise ValueError(f"stretch history must be finite, got {float(s[i])} at index {i}")
     return float(0.5 * (s.max() - s.min()))
 
 

@@ -71,3 +71,12 @@ def test_bad_simulation_arguments():
         simulate_closed_loop(MEM, "pd", 1.0)
     with pytest.raises(ValueError, match="x0"):
         simulate_closed_loop(MEM, pd, 1.0, x0=[np.nan, 0.0])
+    with pytest.raises(TypeError, match="membrane must be a CircularMembrane"):
+        simulate_closed_loop("gent", pd, 1.0)
+    other = m.CircularMembrane(m.Gent(Jm=138.8), chi=2.0)
+    with pytest.raises(ValueError, match="not an equilibrium of this membrane"):
+        simulate_closed_loop(other, pd, 1.0)  # designed for MEM, not for other
+    with pytest.raises(ValueError, match="n_points must be an int >= 2"):
+        simulate_closed_loop(MEM, pd, 1.0, n_points=1)
+    with pytest.raises(TypeError, match="n_points must be an int"):
+        simulate_closed_loop(MEM, pd, 1.0, n_points=20.5)

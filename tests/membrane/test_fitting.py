@@ -184,6 +184,10 @@ def test_drucker_check_flags_softening_model():
     stable, _, where = drucker_check(soft, 4.0)
     assert not stable and "stress decreases" in where
     assert drucker_check(m.Gent(Jm=138.8), 20.0)[0]
+    with pytest.raises(TypeError, match="material must be a membrane.Material"):
+        drucker_check("gent", 4.0)
+    with pytest.raises(ValueError, match="n must be an int >= 2"):
+        drucker_check(soft, 4.0, n=1)  # one point has no difference to check
 
 
 def test_constrained_lstsq_against_kkt_solution():

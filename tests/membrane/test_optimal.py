@@ -168,3 +168,9 @@ def test_membrane_and_start_are_checked():
         naive_step(MEM, FOREIGN, TARGET_SMALL, 1.0)
     with pytest.raises(TypeError, match="membrane must be a CircularMembrane"):
         equilibrium_voltage(None, 1.5)
+
+
+def test_oscillation_amplitude_rejects_nan():
+    assert oscillation_amplitude([1.0, 1.5, 0.5]) == 0.5
+    with pytest.raises(ValueError, match="finite, got nan at index 1"):
+        oscillation_amplitude([1.0, np.nan])
