@@ -53,6 +53,17 @@ def test_compressibility_increases_stretch():
     assert abs(lam[None][0] - 2.0) < 1e-4
 
 
+def test_hybrid_compressible_converges_to_incompressible():
+    # Fig. 5.9 setup on the hybrid model: kappa = 100 mu and 1000 mu approach the
+    # incompressible answer as kappa grows (the ring holds lam_t = prestretch at 0 V)
+    lam = {k: fe_voltage_sweep(GENT, [0, 3e3, 5e3], prestretch=2.0, model="hybrid", bulk=k,
+                               elements=(6, 12, 1)).active_stretch for k in (100.0, 1000.0, None)}
+    assert all(v.size == 3 for v in lam.values())
+    gap100, gap1000 = (np.abs(lam[k][1:] - lam[None][1:]) for k in (100.0, 1000.0))
+    assert np.all(gap1000 < gap100) and np.all(gap100 < 0.01)
+    assert abs(lam[100.0][0] - 2.0) < 1e-6
+
+
 @pytest.mark.parametrize("pre, volts", [(2.0, [0, 2e3, 4e3, 5e3, 6e3]),
                                         (1.2, [0, 5e3, 10e3, 11.5e3])])
 def test_hybrid_fe_matches_bvp(pre, volts):
