@@ -1,4 +1,4 @@
-"""Command line interface: ``gyrorotor modes|critical-speeds|campbell|stability-map``.
+"""Command line interface: ``gyrorotor modes|critical-speeds|campbell|stability-map|statespace``.
 
 Examples (nondimensional units, Eq. 2.10)::
 
@@ -267,17 +267,46 @@ def _cmd_critical(args: argparse.Namespace) -> None:
         data["critical_speeds_rpm"] = w * params.scales.frequency * 60 / (2 * np.pi)
     text = "".join(f"{v:.6f}\n" for v in w)
     _emit(args, data, rows, text)
+    if args.plot:
+        _save(_critical_plot(params, w, args), args.plot)
+
+
+def _critical_plot(params: BeamTipBody, crit: np.ndarray, args: argparse.Namespace):
+    """Eigenvalues of ``(K - W^2 C) v = s M v`` versus W; they vanish at the critical speeds."""
+    import matplotlib.pyplot as plt
+    import scipy.linalg as sla
+
+    from .discretisation import as_model
+
+    model = as_model(params, method=args.method, n=args.n, elements=args.elements)
+    speeds = np.linspace(0.0, args.max_speed, 201)
+    count = min(model.ndof, max(4, crit.size + 2))
+    s = np.array([sla.eigh(model.K - W * W * model.C, model.M, eigvals_only=True,
+                           subset_by_index=[0, count - 1]) for W in speeds])
+    _, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
+    ax.plot(speeds, s, color="tab:blue", lw=1)
+    ax.plot(crit, np.zeros_like(crit), "kv", ms=6, label="critical speeds")
+    ax.axhline(0.0, color="0.5", lw=0.8)
+    ax.set_yscale("symlog", linthresh=1.0)
+    ax.set_xlabel("spin speed $\\hat\\Omega$ (-)")
+    ax.set_ylabel("eigenvalues of $K - \\hat\\Omega^2 C$ w.r.t. $M$ (-), symlog")
+    ax.set_title(f"critical speeds: det(K - W^2 C) = 0 ({crit.size} up to {args.max_speed:g})")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    return ax
 
 
 def _cmd_modes(args: argparse.Namespace) -> None:
     from .modes import modes
 
+    if args.count < 1:
+        raise ValueError(f"--count={args.count} is invalid: must be >= 1")
     params = parameters_from_args(args)
     m = modes(params, args.speed, n=args.n, method=args.method, elements=args.elements)
     k = min(args.count, m.frequencies.size)
     lam, orbit, chi = m.mode_eigenvalues[:k], m.direction[:k], m.chi[:k]
     stab = m.mode_stability[:k]
-    data = {"speed": m.speed, "modes": [
+    data = {"speed": m.speed, "frame": args.frame, "modes": [
         {"real": z.real, "imag": z.imag, "orbit": o, "chi": c, "stability": s}
         for z, o, c, s in zip(lam, orbit, chi, stab, strict=True)]}
     rows = [["real", "imag", "orbit", "chi", "stability"]] + [
@@ -285,6 +314,20 @@ def _cmd_modes(args: argparse.Namespace) -> None:
         for z, o, c, s in zip(lam, orbit, chi, stab, strict=True)]
     text = "".join(f"{z.real:12.6f} {z.imag:12.6f}  {o:8s} chi={c:.4f}  {s}\n"
                    for z, o, c, s in zip(lam, orbit, chi, stab, strict=True))
+    if args.frame == "inertial":
+        # same rule as SpeedSweep.inertial_frequencies: w + W forward, |w - W| backward;
+        # undefined (null) for unstable modes and planar or mixed orbits (except at W = 0)
+        W = float(m.speed)
+        inertial = [
+            (z.imag + W if o == "forward" else abs(z.imag - W))
+            if s == "stable" and (o in ("forward", "backward") or W == 0) else math.nan
+            for z, o, s in zip(lam, orbit, stab, strict=True)]
+        for entry, value in zip(data["modes"], inertial, strict=True):
+            entry["inertial"] = value
+        rows = [rows[0] + ["inertial"]] + [
+            r + [f"{v:.10g}"] for r, v in zip(rows[1:], inertial, strict=True)]
+        text = "".join(f"{line}  inertial={v:.6f}\n"
+                       for line, v in zip(text.splitlines(), inertial, strict=True))
     _emit(args, data, rows, text)
     if args.plot:
         _save(m.plot(modes=tuple(range(min(k, 2)))), args.plot)
@@ -368,6 +411,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("modes", parents=common, help="eigenvalues, orbits and chi at one speed")
     p.add_argument("--speed", type=float, required=True, help="nondimensional spin speed")
     p.add_argument("--count", type=int, default=10, help="number of modes listed (default 10)")
+    p.add_argument("--frame", choices=("rotating", "inertial"), default="rotating",
+                   help="inertial: also list w + W (forward) or |w - W| (backward)")
     p.set_defaults(func=_cmd_modes)
     p = sub.add_parser("critical-speeds", parents=common, help="speeds where eigenvalues vanish")
     p.add_argument("--max-speed", type=float, default=80.0, help="upper limit (default 80)")

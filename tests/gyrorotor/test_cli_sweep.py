@@ -66,6 +66,32 @@ def test_modes_and_stability_map(capsys):
     assert status == 0 and data["parameter"] == "alpha" and len(data["divergence"]) == 2
 
 
+def test_critical_speeds_plot(capsys, tmp_path):
+    png = tmp_path / "cs.png"
+    status, out, _ = _run(capsys, "critical-speeds", "--preset", "symmetric", "--n", "8",
+                          "--max-speed", "15", "--plot", str(png))
+    assert status == 0 and len(out.split()) == 4 and png.stat().st_size > 1000
+
+
+def test_modes_inertial_frame_matches_sweep(capsys):
+    """modes --frame inertial uses the rule of SpeedSweep.inertial_frequencies."""
+    status, out, _ = _run(capsys, "modes", "--preset", "symmetric", "--speed", "1.5", "--n", "10",
+                          "--count", "2", "--json", "--frame", "inertial")
+    data = json.loads(out)
+    assert status == 0 and data["frame"] == "inertial"
+    inertial = [m["inertial"] for m in data["modes"]]  # forward j0.358, backward j3.337
+    np.testing.assert_allclose(inertial, [0.358362 + 1.5, 3.336641 - 1.5], atol=1e-6)
+    ref = sweep(SYMMETRIC, [0.0, 1.5], n=10, branches=2)
+    np.testing.assert_allclose(inertial, ref.inertial_frequencies[1], rtol=1e-9)
+    status, out, _ = _run(capsys, "modes", "--speed", "2.0", "--n", "8", "--count", "1",
+                          "--json", "--frame", "inertial")  # divergent: no inertial frequency
+    assert json.loads(out)["modes"][0]["stability"] == "divergence"
+    assert json.loads(out)["modes"][0]["inertial"] is None
+    status, out, _ = _run(capsys, "modes", "--preset", "symmetric", "--speed", "1.5", "--n", "8",
+                          "--count", "2", "--csv", "--frame", "inertial")
+    assert out.splitlines()[0].endswith(",inertial") and len(out.splitlines()) == 3
+
+
 @pytest.mark.parametrize(
     "argv, match",
     [
@@ -80,6 +106,9 @@ def test_modes_and_stability_map(capsys):
         (["campbell", "--json", "--csv"], "not allowed"),
         (["stability-map", "--parameter", "k13", "--values", "1,2"], "--parameter"),
         (["modes"], "--speed"),
+        (["modes", "--speed", "1", "--count", "0"], "--count=0 is invalid"),
+        (["modes", "--speed", "1", "--count", "-3"], "--count=-3 is invalid"),
+        (["modes", "--speed", "1", "--frame", "fixed"], "--frame"),
         (["spin"], "invalid choice"),
         (["critical-speeds", "--set", "kappa=-1"], "kappa=-1.0 is invalid"),
         (["critical-speeds", "--n", "0"], "n=0 is invalid"),
