@@ -131,3 +131,19 @@ def test_parser_helpers_are_reusable():
     params = parameters_from_args(args)
     assert params.eta == 0.4 and params.alpha == SYMMETRIC.alpha
     assert parse_range("0:1:0.5").tolist() == [0.0, 0.5, 1.0]
+
+
+def test_python_dash_m_runs_the_cli():
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "MPLBACKEND": "Agg"}
+    done = subprocess.run(
+        [sys.executable, "-m", "gyrorotor", "critical-speeds", "--preset", "symmetric", "--n",
+         "6", "--max-speed", "2", "--json"], capture_output=True, text=True, env=env, check=False)
+    assert done.returncode == 0, done.stderr
+    assert json.loads(done.stdout)["critical_speeds"] == pytest.approx([1.861, 1.861], abs=1e-3)
+    done = subprocess.run([sys.executable, "-m", "gyrorotor", "spin"], capture_output=True,
+                          text=True, env=env, check=False)
+    assert done.returncode == 2 and done.stderr.startswith("gyrorotor: error:")

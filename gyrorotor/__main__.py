@@ -1,0 +1,8 @@
+"""``python -m gyrorotor``: the ``gyrorotor`` command line (:func:`gyrorotor.cli.main`)."""
+
+from .cli import main
+
+__all__: list[str] = []
+
+if __name__ == "__main__":
+    raise SystemExit(main())
