@@ -309,6 +309,8 @@ def stability_map(
         raise TypeError(
             f"executor must be a concurrent.futures.Executor, got {type(executor).__name__}"
         )
+    if progress is not None and not isinstance(progress, bool):
+        raise TypeError(f"progress must be True, False or None, got {progress!r}")
     for v in vals:  # validate every value before any work
         replace(system, **{parameter: float(v)})
     show = sys.stderr.isatty() if progress is None else bool(progress)

@@ -86,6 +86,7 @@ def test_symmetric_alpha_one_is_stable():
         ({"n": 0}, ValueError, "n"),
         ({"method": "spectral"}, ValueError, "method"),
         ({"executor": 3}, TypeError, "executor"),
+        ({"progress": "yes"}, TypeError, "progress"),
     ],
 )
 def test_bad_input(kwargs, error, match):
@@ -97,3 +98,31 @@ def test_bad_input(kwargs, error, match):
 def test_bad_system():
     with pytest.raises(TypeError, match="BeamTipBody"):
         stability_map("asymmetric", "alpha", [1.0], [0.0, 1.0])
+
+
+@pytest.mark.parametrize(
+    "parameter, values",
+    [
+        ("alpha", [1.2, 2.0]),
+        ("kappa", [100.0, math.inf]),
+        ("mu", [0.001, 0.003]),
+        ("eta", [0.3, 0.7]),
+        ("d", [0.0, 0.1]),
+        ("nu11", [0.002, 0.006]),
+        ("nu22", [0.0015, 0.004]),
+    ],
+)
+def test_every_listed_parameter_is_varied(parameter, values):
+    """Issue 7: alpha, kappa, mu, eta, d, nu11, nu22; each entry is that system's regions."""
+    speeds = [0.0, 2.0, 4.0, 6.0]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PhysicalityWarning)
+        m = stability_map(ASYMMETRIC, parameter, values, speeds, n=6)
+        singles = [stability_regions(replace(ASYMMETRIC, **{parameter: v}), speeds, n=6)
+                   for v in values]
+    assert m.parameter == parameter and m.values.tolist() == values
+    for k, single in enumerate(singles):
+        assert m.divergence[k] == single.divergence and m.flutter[k] == single.flutter
+        np.testing.assert_array_equal(m.critical_speeds[k], single.critical_speeds)
+    # the parameter acts: some critical speed moves between the two values
+    assert np.nanmax(np.abs(m.critical_speeds[1] - m.critical_speeds[0])) > 1e-6

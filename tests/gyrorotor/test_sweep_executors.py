@@ -66,3 +66,22 @@ def test_progress_bar_when_asked(model, capsys):
     assert "sweep" in capsys.readouterr().err
     sweep(model, SPEEDS[:4], branches=2, progress=False)
     assert capsys.readouterr().err == ""
+
+
+def test_progress_default_follows_the_terminal(model, capsys, monkeypatch):
+    """progress=None: quiet unless stderr is a terminal (sweep and stability_map)."""
+    sweep(model, SPEEDS[:3], branches=2)
+    stability_map(ASYMMETRIC, "alpha", [1.486], SPEEDS[:3], n=4)
+    assert capsys.readouterr().err == ""
+    monkeypatch.setattr("sys.stderr.isatty", lambda: True)
+    sweep(model, SPEEDS[:3], branches=2)
+    assert "sweep" in capsys.readouterr().err
+    stability_map(ASYMMETRIC, "alpha", [1.486], SPEEDS[:3], n=4)
+    assert "stability map (alpha)" in capsys.readouterr().err
+
+
+def test_stability_map_progress_when_asked(capsys):
+    stability_map(ASYMMETRIC, "alpha", [1.486], SPEEDS[:3], n=4, progress=True)
+    assert "stability map" in capsys.readouterr().err
+    stability_map(ASYMMETRIC, "alpha", [1.486], SPEEDS[:3], n=4, progress=False)
+    assert capsys.readouterr().err == ""
