@@ -130,6 +130,20 @@ def _set(obj: object, path: str, value: float) -> object:
     return replace(obj, **{head: value})
 
 
+def _bound_pair(name: str, pair: object) -> tuple[float, float]:
+    try:
+        low, high = pair  # type: ignore[misc]
+        if any(isinstance(v, bool) or not isinstance(v, numbers.Real) for v in (low, high)):
+            raise TypeError
+    except (TypeError, ValueError):
+        raise TypeError(
+            f"bounds[{name!r}]={pair!r} is invalid: give a pair (low, high) of real numbers"
+        ) from None
+    if math.isnan(low) or math.isnan(high):
+        raise ValueError(f"bounds[{name!r}]=({low!r}, {high!r}) is invalid: NaN bound")
+    return float(low), float(high)
+
+
 def _params_of(design: BeamTipBody | Design) -> BeamTipBody:
     return design if isinstance(design, BeamTipBody) else design.params()
 
@@ -365,12 +379,22 @@ def tune(
     lo, hi = np.empty_like(x0), np.empty_like(x0)
     for i, name in enumerate(vary):
         default = (x0[i] / 10, x0[i] * 10) if x0[i] > 0 else (0.0, 1.0)
-        lo[i], hi[i] = bounds.get(name, default)
+        lo[i], hi[i] = _bound_pair(name, bounds.get(name, default))
         if not (lo[i] < hi[i] and lo[i] <= x0[i] <= hi[i]):
             raise ValueError(
-                f"bounds[{name!r}]=({lo[i]!r}, {hi[i]!r}) are invalid: need low < high "
-                f"with the start value {x0[i]!r} inside"
+                f"bounds[{name!r}]=({lo[i]:g}, {hi[i]:g}) are invalid: need low < high "
+                f"with the start value {x0[i]:g} inside"
             )
+        for end in (lo[i], hi[i]):  # an end the parameters reject would fail mid-optimisation
+            if math.isfinite(end):
+                try:
+                    with warnings.catch_warnings():
+                        warnings.simplefilter("ignore", PhysicalityWarning)
+                        _params_of(_set(start, name, float(end)))
+                except ValueError as exc:
+                    raise ValueError(
+                        f"bounds[{name!r}]=({lo[i]:g}, {hi[i]:g}) are invalid: at {end:g}, {exc}"
+                    ) from None
     base = discretise(_params_of(start), method=method, n=n)
     scales = []
     for t in targets:

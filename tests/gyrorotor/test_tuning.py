@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import pickle
 import warnings
 from dataclasses import asdict
@@ -115,6 +116,11 @@ def test_impossible_target_reports_failure():
         ({"vary": ["alpha", "alpha"]}, ValueError, "duplicates"),
         ({"bounds": {"alpha": (2.0, 3.0)}}, ValueError, r"bounds\['alpha'\]"),
         ({"bounds": {"eta": (0.0, 1.0)}}, ValueError, "not in vary"),
+        ({"bounds": {"alpha": (-1.0, 2.0)}}, ValueError, r"at -1, alpha=-1.0 is invalid"),
+        ({"bounds": {"alpha": (0.0, 2.0)}}, ValueError, r"at 0, alpha=0.0 is invalid"),
+        ({"bounds": {"alpha": (float("nan"), 2.0)}}, ValueError, "NaN"),
+        ({"bounds": {"alpha": (1.0, "2")}}, TypeError, r"pair \(low, high\)"),
+        ({"bounds": {"alpha": 2.0}}, TypeError, r"bounds\['alpha'\]=2.0"),
         ({"target": "match"}, TypeError, "target="),
         ({"target": []}, TypeError, "target="),
         ({"tolerance": 0.0}, ValueError, "tolerance=0.0"),
@@ -188,3 +194,8 @@ def test_hz_target_needs_scales():
         tune(ASYMMETRIC, ModeFrequency(800.0, units="hz"), vary=["alpha"], n=4)
     with pytest.raises(ValueError, match="units='rpm' is unknown"):
         ModeFrequency(1.0, units="rpm")
+
+
+def test_infinite_upper_bound_is_accepted():
+    result = tune(ASYMMETRIC, ModeMatch(), vary=["alpha"], bounds={"alpha": (0.5, math.inf)}, n=8)
+    assert result.success and result.params.alpha == pytest.approx(1.003, abs=1e-3)
