@@ -225,6 +225,9 @@ class RootLocus:
         The channel ``output -> input`` that is fed back.
     name : str
         System name.
+    unit : str
+        Unit of the poles on the plot axes: ``"-"`` (nondimensional) or
+        ``"rad/s"`` for a ``units="si"`` model.
 
     Examples
     --------
@@ -243,6 +246,7 @@ class RootLocus:
     input: str
     output: str
     name: str
+    unit: str = "-"
 
     @property
     def poles(self) -> np.ndarray:
@@ -266,7 +270,7 @@ class RootLocus:
 
 
 def root_locus(
-    sys: control.StateSpace, gains: np.ndarray, input: str, output: str
+    sys: control.StateSpace, gains: np.ndarray, input: str, output: str, unit: str = "-"
 ) -> RootLocus:
     """Root locus of negative feedback ``input = -k * output`` (python-control).
 
@@ -283,6 +287,9 @@ def root_locus(
         Gains ``k >= 0``, ascending, starting at 0.
     input, output : str
         Exported signal names of the channel.
+    unit : str
+        Axis unit of the poles: ``"-"`` for a nondimensional model,
+        ``"rad/s"`` for ``to_statespace(..., units="si")``.
 
     Returns
     -------
@@ -305,6 +312,8 @@ def root_locus(
         raise ValueError(f"input {input!r} is not in the system; valid: {sys.input_labels}")
     if output not in sys.output_labels:
         raise ValueError(f"output {output!r} is not in the system; valid: {sys.output_labels}")
+    if not isinstance(unit, str):
+        raise TypeError(f"unit must be a string, got {type(unit).__name__} {unit!r}")
     siso = sys[sys.output_labels.index(output), sys.input_labels.index(input)]
     data = control.root_locus_map(siso, gains=k)
     return RootLocus(
@@ -314,6 +323,7 @@ def root_locus(
         input=input,
         output=output,
         name=sys.name,
+        unit=unit,
     )
 
 
@@ -374,8 +384,8 @@ def root_locus_plot(result: RootLocus, ax: plt.Axes | None = None) -> plt.Axes:
                 label="channel zeros")
         ax.legend(fontsize="small")
     ax.axvline(0.0, color="0.6", lw=0.8)
-    ax.set_xlabel("Re($\\lambda$) (-)")
-    ax.set_ylabel("Im($\\lambda$) (-)")
+    ax.set_xlabel(f"Re($\\lambda$) ({result.unit})")
+    ax.set_ylabel(f"Im($\\lambda$) ({result.unit})")
     ax.set_title(f"root locus: {result.input} = -k {result.output}, "
                  f"k = {result.gains[0]:g} (o) to {result.gains[-1]:g} (x)")
     ax.grid(True, alpha=0.3)

@@ -362,7 +362,7 @@ def stability_map_plot(result: StabilityMap, ax=None):
     >>> from gyrorotor.stability import stability_map
     >>> m = stability_map(ASYMMETRIC, "alpha", [1.2, 1.5], [0.0, 2.0, 3.0], n=6)
     >>> stability_map_plot(m).get_xlabel()
-    'alpha'
+    'alpha (-)'
     """
     import matplotlib.pyplot as plt
 
@@ -383,7 +383,7 @@ def stability_map_plot(result: StabilityMap, ax=None):
                 xs += [v] * pts.size
                 ys += list(pts * sx)
         ax.plot(xs, ys, ls="none", label=kind, **style)
-    ax.set_xlabel(result.parameter)
+    ax.set_xlabel(f"{result.parameter} (-)")  # every mapped parameter is nondimensional
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")

@@ -46,6 +46,11 @@ def test_root_locus_velocity_feedback(family):
     assert ax.get_ylabel() == "Im($\\lambda$) (-)"
     plt.close(ax.figure)
     assert pickle.loads(pickle.dumps(rl)).output == "u2c_dot"
+    ax = root_locus(sys, np.linspace(0.0, 0.2, 3), "F2", "u2c_dot", unit="rad/s").plot()
+    assert ax.get_xlabel() == "Re($\\lambda$) (rad/s)"
+    plt.close(ax.figure)
+    with pytest.raises(TypeError, match="unit must be a string"):
+        root_locus(sys, np.linspace(0.0, 0.2, 3), "F2", "u2c_dot", unit=1)
 
 
 @pytest.mark.parametrize(

@@ -60,7 +60,7 @@ def test_chi_and_map_plots(small):
     assert len(ax.get_lines()) == 2 and "chi" in ax.get_ylabel()
     m = stability_map(ASYMMETRIC, "eta", [0.4, 0.5068], [0.0, 1.0, 2.0, 3.0], n=6)
     ax = m.plot()
-    assert ax.get_xlabel() == "eta" and "(-)" in ax.get_ylabel()
+    assert ax.get_xlabel() == "eta (-)" and "(-)" in ax.get_ylabel()
     black = [ln for ln in ax.get_lines() if ln.get_color() == "k"]
     assert len(black) == m.critical_speeds.shape[1]
     plt.close("all")
