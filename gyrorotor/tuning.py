@@ -286,15 +286,24 @@ def tuning_plot(result: TuningResult, ax: plt.Axes | None = None) -> plt.Axes:
     >>> tuning_plot(result).get_ylabel()
     'frequency (nondimensional)'
     """
+    from .plotting import _units
+
     if ax is None:
         _, ax = plt.subplots(figsize=(6, 4))
+    # rpm and Hz when both designs have SI scales (each its own: the scales change with geometry)
+    before, after = _params_of(result.start), result.params
+    si = before.scales is not None and after.scales is not None
+    (sb, fb, xlabel, ylabel, _), (sa, fa, _, _, _) = _units(before), _units(after)
+    if not si:
+        sb = fb = sa = fa = 1.0
+        xlabel, ylabel = "spin speed W (nondimensional)", "frequency (nondimensional)"
     for k in range(result.before.shape[1]):
-        ax.plot(result.speeds, result.before[:, k], "--", color="0.6",
+        ax.plot(result.speeds * sb, result.before[:, k] * fb, "--", color="0.6",
                 label="before" if k == 0 else None)
-        ax.plot(result.speeds, result.after[:, k], "-", color="k",
+        ax.plot(result.speeds * sa, result.after[:, k] * fa, "-", color="k",
                 label="after" if k == 0 else None)
-    ax.set_xlabel("spin speed W (nondimensional)")
-    ax.set_ylabel("frequency (nondimensional)")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
     ax.set_title("tuning: " + "; ".join(t.describe() for t in result.targets))
     ax.grid(True, alpha=0.3)
     ax.legend()

@@ -199,3 +199,18 @@ def test_hz_target_needs_scales():
 def test_infinite_upper_bound_is_accepted():
     result = tune(ASYMMETRIC, ModeMatch(), vary=["alpha"], bounds={"alpha": (0.5, math.inf)}, n=8)
     assert result.success and result.params.alpha == pytest.approx(1.003, abs=1e-3)
+
+
+def test_geometry_tuning_plot_is_in_rpm_and_hz():
+    import matplotlib.pyplot as plt
+
+    design = asymmetric_design()
+    result = tune(design, ModeMatch(), vary=["section.outer2"],
+                  bounds={"section.outer2": (9e-3, 20e-3)}, n=6)
+    ax = result.plot()
+    assert ax.get_xlabel() == "spin speed (rpm)" and ax.get_ylabel() == "frequency (Hz)"
+    before = ax.get_lines()[0]  # first frequency before tuning, at W = 0
+    f0 = result.before[0, 0] * design.params().scales.frequency / (2 * np.pi)
+    assert before.get_ydata()[0] == pytest.approx(f0, rel=1e-12)
+    assert 500.0 < f0 < 1500.0
+    plt.close(ax.figure)
