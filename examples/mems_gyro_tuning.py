@@ -114,7 +114,8 @@ def main(out: pathlib.Path) -> list[pathlib.Path]:
         ax.semilogy(rates[1:], sense_amplitude(params, rates[1:]) * 1e6, style, label=label)
     ax.set_xlabel("spin rate (rad/s)")
     ax.set_ylabel("sense amplitude |u2c| at drive resonance (um/N)")
-    ax.set_title(f"rate sensitivity, Q = {Q:g} (matched: linear up to about omega / 2Q)")
+    ax.set_title(f"rate sensitivity, Q = {Q:g}\n(matched: linear up to about omega / 2Q)",
+                 fontsize="medium")
     ax.grid(True, alpha=0.3)
     ax.legend()
     fig.tight_layout()

@@ -446,7 +446,7 @@ def mode_shape_plot(result: ModeShape, ax=None):
     >>> from gyrorotor.params import SYMMETRIC
     >>> ax = mode_shape_plot(mode_shape(SYMMETRIC, 0.0, 1.8475))
     >>> ax.get_xlabel()
-    'x = X3 / L'
+    'x = X3 / L (-)'
     """
     import matplotlib.pyplot as plt
 
@@ -455,8 +455,8 @@ def mode_shape_plot(result: ModeShape, ax=None):
     x = np.linspace(0.0, 1.0, 201)
     ax.plot(x, result.U(x), label="U (displacement / L)")
     ax.plot(x, result.Theta(x), "--", label="Theta (rad)")
-    ax.set_xlabel("x = X3 / L")
-    ax.set_ylabel("mode shape, C1 = 1")
+    ax.set_xlabel("x = X3 / L (-)")
+    ax.set_ylabel("U (-) and Theta (rad), C1 = 1")
     ax.set_title(f"{result.orbit} orbit, W = {result.speed:g}, w = {result.frequency:.4f}")
     ax.legend()
     return ax
