@@ -326,6 +326,7 @@ def tune(
     n: int = 25,
     method: Method = "galerkin",
     tolerance: float = 1e-8,
+    elements: int = 60,
 ) -> TuningResult:
     """Vary parameters (or geometry) until the targets are met.
 
@@ -350,6 +351,8 @@ def tune(
         Discretisation.
     tolerance : float
         Residuals below it count as met (``success``), > 0.
+    elements : int
+        Finite elements (``method="fem"``).
 
     Returns
     -------
@@ -404,7 +407,7 @@ def tune(
                     raise ValueError(
                         f"bounds[{name!r}]=({lo[i]:g}, {hi[i]:g}) are invalid: at {end:g}, {exc}"
                     ) from None
-    base = discretise(_params_of(start), method=method, n=n)
+    base = discretise(_params_of(start), method=method, n=n, elements=elements)
     scales = []
     for t in targets:
         if isinstance(t, (ModeMatch, FrequencySplit)):
@@ -426,7 +429,7 @@ def tune(
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", PhysicalityWarning)
             params = _params_of(build(x))
-        model = discretise(params, method=method, n=n)  # one assembly for all targets
+        model = discretise(params, method=method, n=n, elements=elements)  # once for all targets
         return np.array(
             [_residual(t, _achieved(t, model), s) for t, s in zip(targets, scales, strict=True)]
         )
@@ -438,7 +441,7 @@ def tune(
     )
     design = build(fit.x)
     params = _params_of(design)  # validated; warns PhysicalityWarning if unphysical
-    model = discretise(params, method=method, n=n)
+    model = discretise(params, method=method, n=n, elements=elements)
     achieved = tuple(_achieved(t, model) for t in targets)
     final = [_residual(t, v, s) for t, v, s in zip(targets, achieved, scales, strict=True)]
     grid = np.linspace(0.0, 1.2 * max([1.0, *(getattr(t, "speed", 0.0) for t in targets)]), 25)

@@ -234,3 +234,31 @@ def test_modes_with_fem_orbits_match_closed_form(speed):
     for w, direction in zip(m.frequencies[:6], m.direction[:6], strict=True):
         exact = fw if direction == "forward" else bw
         assert np.min(np.abs(exact / w - 1)) < 1e-4, (w, direction)
+
+
+def test_remaining_analyses_accept_method_fem():
+    """stability_map, tune, reduction_error and statespace_family pass method/elements on."""
+    from gyrorotor.lti import statespace_family, to_statespace
+    from gyrorotor.lti_reduction import reduction_error
+    from gyrorotor.stability import stability_map, stability_regions
+    from gyrorotor.tuning import ModeMatch, tune
+
+    speeds = [0.0, 1.0, 2.0, 3.0]
+    model = fem(replace(ASYMMETRIC, alpha=1.2), elements=8)
+    m = stability_map(ASYMMETRIC, "alpha", [1.2], speeds, method="fem", elements=8)
+    single = stability_regions(model, speeds)
+    assert m.divergence[0] == single.divergence and len(single.divergence) == 1
+    np.testing.assert_array_equal(m.critical_speeds[0], single.critical_speeds)
+
+    result = tune(ASYMMETRIC, ModeMatch(), vary=["alpha"], method="fem", elements=8, n=4)
+    w = _frequencies(fem(result.params, elements=8).eigenvalues(0.0), 2)
+    assert result.success and abs(w[1] - w[0]) / w.mean() < 1e-6
+    # the FE and Galerkin optima differ by the FE discretisation error only
+    assert result.params.alpha == pytest.approx(1.003, abs=2e-3)
+
+    family = statespace_family(ASYMMETRIC, [1.5], inputs="F1", outputs="u1c", method="fem",
+                               elements=8)
+    one = to_statespace(fem(ASYMMETRIC, elements=8), 1.5, inputs="F1", outputs="u1c")
+    np.testing.assert_array_equal(family[0].A, one.A)
+    report = reduction_error(ASYMMETRIC, 8, [0.0, 1.0], method="fem", elements=8)
+    assert report.ndof == fem(ASYMMETRIC, elements=8).ndof
