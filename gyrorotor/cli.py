@@ -420,7 +420,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("campbell", parents=common + [speeds_option()],
                        help="tracked Campbell diagram and stability regions")
     p.add_argument("--frame", choices=("rotating", "inertial"), default="rotating")
-    p.add_argument("--branches", type=int, default=20, help="tracked branches (default 20)")
+    p.add_argument("--branches", type=int, default=None,
+                   help="tracked branches (default 20, or all degrees of freedom if fewer)")
     p.set_defaults(func=_cmd_campbell)
     p = sub.add_parser("stability-map", parents=common + [speeds_option("0:80:1")],
                        help="stability regions versus one parameter (Figs. 2.10, 2.11)")

@@ -336,7 +336,7 @@ def sweep(
     n: int = 25,
     method: Method = "galerkin",
     elements: int = 60,
-    branches: int = 20,
+    branches: int | None = None,
     executor: Executor | None = None,
     progress: bool | None = None,
 ) -> SpeedSweep:
@@ -355,9 +355,10 @@ def sweep(
         Discretisation used when ``system`` is a BeamTipBody.
     elements : int
         Finite elements (``method="fem"``).
-    branches : int
+    branches : int, optional
         Number of tracked branches: the lowest ``branches`` at the first speed
-        (1 <= branches <= ndof).  Stability regions use all eigenvalues.
+        (1 <= branches <= ndof; default ``min(20, ndof)``).  Stability regions
+        use all eigenvalues.
     executor : concurrent.futures.Executor, optional
         Solves the grid and refines the cells in parallel (a process pool, or
         ``dask.distributed.Client.get_executor()``).  Serial when None; the
@@ -382,7 +383,7 @@ def sweep(
     """
     grid = check_speeds(speeds)
     model = as_model(system, method=method, n=n, elements=elements)
-    count = check_count("branches", branches)
+    count = min(20, model.ndof) if branches is None else check_count("branches", branches)
     if count > model.ndof:
         raise ValueError(f"branches={branches!r} is invalid: must be <= ndof = {model.ndof}")
     if progress is not None and not isinstance(progress, bool):

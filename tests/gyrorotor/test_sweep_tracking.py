@@ -159,3 +159,15 @@ def test_bad_input(kwargs, error, match):
     args = {"speeds": [0.0, 1.0], "branches": 2, **kwargs}
     with pytest.raises(error, match=match):
         sweep(SYMMETRIC, n=3, **args)
+
+
+def test_default_branch_count_fits_small_models():
+    """The default tracks min(20, ndof) branches; an explicit count above ndof still raises."""
+    from dataclasses import replace
+
+    rigid = replace(SYMMETRIC, kappa=math.inf)  # n = 8: 16 degrees of freedom
+    s = sweep(rigid, [0.0, 1.0, 2.0, 2.5], n=8)
+    assert len(s.labels) == 16 and s.labels[:2] == ("1F", "1B")
+    assert len(sweep(SYMMETRIC, [0.0, 1.0], n=8).labels) == 20
+    with pytest.raises(ValueError, match="branches=17 is invalid: must be <= ndof = 16"):
+        sweep(rigid, [0.0, 1.0], n=8, branches=17)
