@@ -24,8 +24,11 @@ optional :class:`Scales` carry those factors for conversion to SI units.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
+import os
+import sys
 import warnings
 from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING
@@ -91,6 +94,25 @@ def _check_real(name: str, value: object) -> None:
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
 
+
+
+def _outside_stacklevel() -> int:
+    """``stacklevel`` that points a warning at the first caller outside gyrorotor.
+
+    Skips this package's frames, :mod:`dataclasses` (``replace``) and the
+    generated dataclass ``__init__``, so the warning names the user's line.
+    """
+    here = os.path.dirname(os.path.abspath(__file__)) + os.sep
+    skip = os.path.abspath(dataclasses.__file__)
+    frame, level = sys._getframe(1), 1  # level 1: the function that calls warnings.warn
+    while frame.f_back is not None:
+        name = frame.f_code.co_filename
+        inside = (os.path.abspath(name).startswith(here) or os.path.abspath(name) == skip
+                  or (name == "<string>" and frame.f_code.co_name == "__init__"))
+        if not inside:
+            break
+        frame, level = frame.f_back, level + 1
+    return level
 
 @dataclass(frozen=True)
 class BeamTipBody:
@@ -178,7 +200,7 @@ class BeamTipBody:
                     f"tip-body inertias violate the rigid-body triangle inequality {text} "
                     f"(nu11={n1}, nu22={n2}, nu33={n3}); no rigid body has these inertias",
                     PhysicalityWarning,
-                    stacklevel=3,
+                    stacklevel=_outside_stacklevel(),
                 )
 
     @classmethod

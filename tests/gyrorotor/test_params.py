@@ -66,3 +66,16 @@ def test_presets_are_physical():
         warnings.simplefilter("error")
         BeamTipBody(**{f: getattr(ASYMMETRIC, f) for f in (
             "kappa", "mu", "alpha", "k13", "k23", "eta", "nu11", "nu22", "nu33", "d")})
+
+
+def test_physicality_warning_points_at_the_callers_line():
+    """Not at dataclasses.replace or at gyrorotor internals (e.g. stability_map's replace)."""
+    from gyrorotor.stability import stability_map
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", PhysicalityWarning)
+        replace(ASYMMETRIC, nu11=0.014)
+        stability_map(ASYMMETRIC, "nu11", [0.016], [0.0, 1.0], n=3)
+    found = [w for w in caught if issubclass(w.category, PhysicalityWarning)]
+    assert len(found) >= 2
+    assert {w.filename for w in found} == {__file__}
