@@ -160,6 +160,12 @@ def _achieved(target: Target, model: Discretisation) -> float:
         wc = critical_speeds(model)
         return float(wc[target.index - 1]) if wc.size >= target.index else math.inf
     w = _frequencies(model, target.speed)
+    needed = target.mode if isinstance(target, ModeFrequency) else 2 * target.pair
+    if w.size < needed:
+        raise ValueError(
+            f"{target!r} is invalid for this model: it has only {w.size} oscillating modes "
+            f"at W = {target.speed:g} (raise n, or choose a lower mode or pair)"
+        )
     if isinstance(target, ModeFrequency):
         if target.units == "nondimensional":
             return float(w[target.mode - 1])
@@ -411,12 +417,13 @@ def tune(
     scales = []
     for t in targets:
         if isinstance(t, (ModeMatch, FrequencySplit)):
+            _achieved(t, base)  # raises if the model has too few oscillating modes
             w = _frequencies(base, t.speed)
-            if w.size < 2 * t.pair:
-                raise ValueError(f"{t!r}: the model has only {w.size} oscillating modes")
             mean = 0.5 * (w[2 * t.pair - 2] + w[2 * t.pair - 1])
             scales.append(t.split if isinstance(t, FrequencySplit) and t.split > 0 else mean)
         else:
+            if isinstance(t, ModeFrequency):
+                _achieved(t, base)  # too few oscillating modes, or Hz without scales
             scales.append(1.0)
 
     def build(x: np.ndarray) -> BeamTipBody | Design:

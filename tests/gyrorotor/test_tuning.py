@@ -126,6 +126,9 @@ def test_impossible_target_reports_failure():
         ({"tolerance": 0.0}, ValueError, "tolerance=0.0"),
         ({"n": 0}, ValueError, "n=0"),
         ({"start": {"alpha": 1.0}}, TypeError, "start must be"),
+        ({"target": ModeFrequency(1.0, mode=17)}, ValueError, "only 16 oscillating modes at W = 0"),
+        ({"target": ModeMatch(pair=9)}, ValueError, "only 16 oscillating modes"),
+        ({"target": FrequencySplit(0.1, pair=9)}, ValueError, "raise n"),
     ],
 )
 def test_tune_bad_input(kwargs, error, match):
