@@ -130,6 +130,20 @@ def _set(obj: object, path: str, value: float) -> object:
     return replace(obj, **{head: value})
 
 
+def _bound_pair(name: str, pair: object) -> tuple[float, float]:
+    try:
+        low, high = pair  # type: ignore[misc]
+        if any(isinstance(v, bool) or not isinstance(v, numbers.Real) for v in (low, high)):
+            raise TypeError
+    except (TypeError, ValueError):
+        raise TypeError(
+            f"bounds[{name!r}]={pair!r} is invalid: give a pair (low, high) of real numbers"
+        ) from None
+    if math.isnan(low) or math.isnan(high):
+        raise ValueError(f"bounds[{name!r}]=({low!r}, {high!r}) is invalid: NaN bound")
+    return float(low), float(high)
+
+
 def _params_of(design: BeamTipBody | Design) -> BeamTipBody:
     return design if isinstance(design, BeamTipBody) else design.params()
 
@@ -146,6 +160,12 @@ def _achieved(target: Target, model: Discretisation) -> float:
         wc = critical_speeds(model)
         return float(wc[target.index - 1]) if wc.size >= target.index else math.inf
     w = _frequencies(model, target.speed)
+    needed = target.mode if isinstance(target, ModeFrequency) else 2 * target.pair
+    if w.size < needed:
+        raise ValueError(
+            f"{target!r} is invalid for this model: it has only {w.size} oscillating modes "
+            f"at W = {target.speed:g} (raise n, or choose a lower mode or pair)"
+        )
     if isinstance(target, ModeFrequency):
         if target.units == "nondimensional":
             return float(w[target.mode - 1])
@@ -272,15 +292,24 @@ def tuning_plot(result: TuningResult, ax: plt.Axes | None = None) -> plt.Axes:
     >>> tuning_plot(result).get_ylabel()
     'frequency (nondimensional)'
     """
+    from .plotting import _units
+
     if ax is None:
         _, ax = plt.subplots(figsize=(6, 4))
+    # rpm and Hz when both designs have SI scales (each its own: the scales change with geometry)
+    before, after = _params_of(result.start), result.params
+    si = before.scales is not None and after.scales is not None
+    (sb, fb, xlabel, ylabel, _), (sa, fa, _, _, _) = _units(before), _units(after)
+    if not si:
+        sb = fb = sa = fa = 1.0
+        xlabel, ylabel = "spin speed W (nondimensional)", "frequency (nondimensional)"
     for k in range(result.before.shape[1]):
-        ax.plot(result.speeds, result.before[:, k], "--", color="0.6",
+        ax.plot(result.speeds * sb, result.before[:, k] * fb, "--", color="0.6",
                 label="before" if k == 0 else None)
-        ax.plot(result.speeds, result.after[:, k], "-", color="k",
+        ax.plot(result.speeds * sa, result.after[:, k] * fa, "-", color="k",
                 label="after" if k == 0 else None)
-    ax.set_xlabel("spin speed W (nondimensional)")
-    ax.set_ylabel("frequency (nondimensional)")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
     ax.set_title("tuning: " + "; ".join(t.describe() for t in result.targets))
     ax.grid(True, alpha=0.3)
     ax.legend()
@@ -303,6 +332,7 @@ def tune(
     n: int = 25,
     method: Method = "galerkin",
     tolerance: float = 1e-8,
+    elements: int = 60,
 ) -> TuningResult:
     """Vary parameters (or geometry) until the targets are met.
 
@@ -327,6 +357,8 @@ def tune(
         Discretisation.
     tolerance : float
         Residuals below it count as met (``success``), > 0.
+    elements : int
+        Finite elements (``method="fem"``).
 
     Returns
     -------
@@ -365,22 +397,33 @@ def tune(
     lo, hi = np.empty_like(x0), np.empty_like(x0)
     for i, name in enumerate(vary):
         default = (x0[i] / 10, x0[i] * 10) if x0[i] > 0 else (0.0, 1.0)
-        lo[i], hi[i] = bounds.get(name, default)
+        lo[i], hi[i] = _bound_pair(name, bounds.get(name, default))
         if not (lo[i] < hi[i] and lo[i] <= x0[i] <= hi[i]):
             raise ValueError(
-                f"bounds[{name!r}]=({lo[i]!r}, {hi[i]!r}) are invalid: need low < high "
-                f"with the start value {x0[i]!r} inside"
+                f"bounds[{name!r}]=({lo[i]:g}, {hi[i]:g}) are invalid: need low < high "
+                f"with the start value {x0[i]:g} inside"
             )
-    base = discretise(_params_of(start), method=method, n=n)
+        for end in (lo[i], hi[i]):  # an end the parameters reject would fail mid-optimisation
+            if math.isfinite(end):
+                try:
+                    with warnings.catch_warnings():
+                        warnings.simplefilter("ignore", PhysicalityWarning)
+                        _params_of(_set(start, name, float(end)))
+                except ValueError as exc:
+                    raise ValueError(
+                        f"bounds[{name!r}]=({lo[i]:g}, {hi[i]:g}) are invalid: at {end:g}, {exc}"
+                    ) from None
+    base = discretise(_params_of(start), method=method, n=n, elements=elements)
     scales = []
     for t in targets:
         if isinstance(t, (ModeMatch, FrequencySplit)):
+            _achieved(t, base)  # raises if the model has too few oscillating modes
             w = _frequencies(base, t.speed)
-            if w.size < 2 * t.pair:
-                raise ValueError(f"{t!r}: the model has only {w.size} oscillating modes")
             mean = 0.5 * (w[2 * t.pair - 2] + w[2 * t.pair - 1])
             scales.append(t.split if isinstance(t, FrequencySplit) and t.split > 0 else mean)
         else:
+            if isinstance(t, ModeFrequency):
+                _achieved(t, base)  # too few oscillating modes, or Hz without scales
             scales.append(1.0)
 
     def build(x: np.ndarray) -> BeamTipBody | Design:
@@ -393,7 +436,7 @@ def tune(
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", PhysicalityWarning)
             params = _params_of(build(x))
-        model = discretise(params, method=method, n=n)  # one assembly for all targets
+        model = discretise(params, method=method, n=n, elements=elements)  # once for all targets
         return np.array(
             [_residual(t, _achieved(t, model), s) for t, s in zip(targets, scales, strict=True)]
         )
@@ -405,7 +448,7 @@ def tune(
     )
     design = build(fit.x)
     params = _params_of(design)  # validated; warns PhysicalityWarning if unphysical
-    model = discretise(params, method=method, n=n)
+    model = discretise(params, method=method, n=n, elements=elements)
     achieved = tuple(_achieved(t, model) for t in targets)
     final = [_residual(t, v, s) for t, v, s in zip(targets, achieved, scales, strict=True)]
     grid = np.linspace(0.0, 1.2 * max([1.0, *(getattr(t, "speed", 0.0) for t in targets)]), 25)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import pickle
 import warnings
 from dataclasses import asdict
@@ -115,11 +116,19 @@ def test_impossible_target_reports_failure():
         ({"vary": ["alpha", "alpha"]}, ValueError, "duplicates"),
         ({"bounds": {"alpha": (2.0, 3.0)}}, ValueError, r"bounds\['alpha'\]"),
         ({"bounds": {"eta": (0.0, 1.0)}}, ValueError, "not in vary"),
+        ({"bounds": {"alpha": (-1.0, 2.0)}}, ValueError, r"at -1, alpha=-1.0 is invalid"),
+        ({"bounds": {"alpha": (0.0, 2.0)}}, ValueError, r"at 0, alpha=0.0 is invalid"),
+        ({"bounds": {"alpha": (float("nan"), 2.0)}}, ValueError, "NaN"),
+        ({"bounds": {"alpha": (1.0, "2")}}, TypeError, r"pair \(low, high\)"),
+        ({"bounds": {"alpha": 2.0}}, TypeError, r"bounds\['alpha'\]=2.0"),
         ({"target": "match"}, TypeError, "target="),
         ({"target": []}, TypeError, "target="),
         ({"tolerance": 0.0}, ValueError, "tolerance=0.0"),
         ({"n": 0}, ValueError, "n=0"),
         ({"start": {"alpha": 1.0}}, TypeError, "start must be"),
+        ({"target": ModeFrequency(1.0, mode=17)}, ValueError, "only 16 oscillating modes at W = 0"),
+        ({"target": ModeMatch(pair=9)}, ValueError, "only 16 oscillating modes"),
+        ({"target": FrequencySplit(0.1, pair=9)}, ValueError, "raise n"),
     ],
 )
 def test_tune_bad_input(kwargs, error, match):
@@ -188,3 +197,23 @@ def test_hz_target_needs_scales():
         tune(ASYMMETRIC, ModeFrequency(800.0, units="hz"), vary=["alpha"], n=4)
     with pytest.raises(ValueError, match="units='rpm' is unknown"):
         ModeFrequency(1.0, units="rpm")
+
+
+def test_infinite_upper_bound_is_accepted():
+    result = tune(ASYMMETRIC, ModeMatch(), vary=["alpha"], bounds={"alpha": (0.5, math.inf)}, n=8)
+    assert result.success and result.params.alpha == pytest.approx(1.003, abs=1e-3)
+
+
+def test_geometry_tuning_plot_is_in_rpm_and_hz():
+    import matplotlib.pyplot as plt
+
+    design = asymmetric_design()
+    result = tune(design, ModeMatch(), vary=["section.outer2"],
+                  bounds={"section.outer2": (9e-3, 20e-3)}, n=6)
+    ax = result.plot()
+    assert ax.get_xlabel() == "spin speed (rpm)" and ax.get_ylabel() == "frequency (Hz)"
+    before = ax.get_lines()[0]  # first frequency before tuning, at W = 0
+    f0 = result.before[0, 0] * design.params().scales.frequency / (2 * np.pi)
+    assert before.get_ydata()[0] == pytest.approx(f0, rel=1e-12)
+    assert 500.0 < f0 < 1500.0
+    plt.close(ax.figure)
