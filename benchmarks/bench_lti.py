@@ -4,7 +4,9 @@
    factorise per speed) versus :func:`statespace_family` (shared
    discretisation, mass factorisation, rows and damping).
 2. Frequency response on 1000 frequencies at one speed: full model
-   (200 states) versus the reduced model with m = 12 modes (24 states).
+   (200 states) versus the reduced model with m = 12 modes (24 states), with
+   python-control (one dense solve per frequency) and with the self-checked
+   modal evaluation of :mod:`gyrorotor.lti_response`.
 3. The reduced model's largest pole error over W = 0 .. 40.
 
 Run: ``OMP_NUM_THREADS=1 PYTHONPATH=. python benchmarks/bench_lti.py``
@@ -21,6 +23,7 @@ import scipy.linalg as sla
 from gyrorotor import ASYMMETRIC, critical_speeds, discretise
 from gyrorotor.lti import statespace_family, to_statespace
 from gyrorotor.lti_reduction import reduction_error
+from gyrorotor.lti_response import frequency_response
 
 IO = {"inputs": "F1,F2", "outputs": "u1c,u2c", "damping": "q=1000"}
 
@@ -53,6 +56,15 @@ def main() -> None:
     print(f"frequency response, 1000 frequencies: full ({full.nstates} states) {t_full:.3f} s, "
           f"reduced m = 12 ({reduced.nstates} states) {t_red:.3f} s, "
           f"ratio {t_full / t_red:.1f}x; max deviation below omega = 10: {dev:.1e} of the peak")
+
+    t_modal = best_of(3, lambda: frequency_response(full, omega))
+    t_modal_red = best_of(3, lambda: frequency_response(reduced, omega))
+    h_modal = frequency_response(full, omega)
+    ref = control.frequency_response(full, omega).frdata
+    err = np.max(np.abs(h_modal - ref) / np.abs(ref).max(axis=-1, keepdims=True))
+    print(f"  modal (gyrorotor.lti_response, self-checked): full {t_modal:.4f} s "
+          f"({t_full / t_modal:.0f}x faster than python-control, max deviation {err:.1e} of "
+          f"each channel's peak), reduced {t_modal_red:.4f} s")
 
     grid = np.linspace(0.0, 40.0, 161)
     start = time.perf_counter()

@@ -16,18 +16,22 @@ Every analysis (modes, critical speeds, sweeps, state-space export) takes a
 from __future__ import annotations
 
 import contextlib
+import functools
 import math
 import numbers
 import threading
 from abc import ABC, abstractmethod
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from functools import cache, cached_property
-from typing import Literal
+from typing import Literal, ParamSpec, TypeVar
 
 import numpy as np
 import scipy.linalg as sla
 
 from .params import BeamTipBody
+
+P = ParamSpec("P")
+R = TypeVar("R")
 
 __all__ = [
     "FIELDS",
@@ -38,6 +42,7 @@ __all__ = [
     "TipQuantity",
     "as_model",
     "blas_single_thread",
+    "single_threaded_blas",
     "check_count",
     "check_real",
     "check_speed",
@@ -236,6 +241,43 @@ def blas_single_thread(force: bool = False) -> Iterator[None]:
         return
     with ctl.limit(limits=1, user_api="blas"):
         yield
+
+
+def single_threaded_blas(func: Callable[P, R]) -> Callable[P, R]:
+    """Decorator: run ``func`` inside :func:`blas_single_thread`.
+
+    For the public entry points whose work is many small dense operations
+    (assembly, factorisations, eigenproblems of a few hundred unknowns), where a
+    multi-threaded BLAS on a small shared machine is several times slower
+    (``to_statespace`` at n = 25: 27-38 ms with the default threads, 7 ms
+    with one, ``benchmarks/bench_lti.py``).
+
+    Parameters
+    ----------
+    func : callable
+        The function to wrap.
+
+    Returns
+    -------
+    callable
+        ``func`` with the same signature and docstring.
+
+    Examples
+    --------
+    >>> @single_threaded_blas
+    ... def trace(a):
+    ...     "Trace of a."
+    ...     return float(np.trace(a))
+    >>> trace(np.eye(3)), trace.__doc__
+    (3.0, 'Trace of a.')
+    """
+
+    @functools.wraps(func)
+    def wrapper(*args: P.args, **kwargs: P.kwargs) -> R:
+        with blas_single_thread():
+            return func(*args, **kwargs)
+
+    return wrapper
 
 
 class Discretisation(ABC):

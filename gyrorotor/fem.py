@@ -46,6 +46,7 @@ from .discretisation import (
     check_count,
     check_speed,
     check_stations,
+    single_threaded_blas,
 )
 from .params import BeamTipBody
 
@@ -290,6 +291,7 @@ class FEModel(Discretisation):
         return sym(M), (G - G.T) / 2, sym(K), sym(C), sym(K_shear)
 
 
+@single_threaded_blas
 def fem(params: BeamTipBody, elements: int = 60) -> FEModel:
     """Finite-element model of ``params`` with ``elements`` Timoshenko elements.
 

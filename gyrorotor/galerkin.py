@@ -49,6 +49,7 @@ from .discretisation import (
     blas_single_thread,
     check_count,
     check_stations,
+    single_threaded_blas,
 )
 from .params import BeamTipBody
 
@@ -200,6 +201,7 @@ class GalerkinModel(Discretisation):
         return sym(M), (G - G.T) / 2, sym(K), sym(C), sym(K_shear)
 
 
+@single_threaded_blas
 def galerkin(
     params: BeamTipBody, n: int = 25, counts: Sequence[int] | None = None
 ) -> GalerkinModel:

@@ -37,7 +37,14 @@ import control
 import numpy as np
 import scipy.linalg as sla
 
-from .discretisation import Discretisation, Method, as_model, check_count, check_speed
+from .discretisation import (
+    Discretisation,
+    Method,
+    as_model,
+    check_count,
+    check_speed,
+    single_threaded_blas,
+)
 from .lti_damping import ModalDamping, Rayleigh, as_damping, damping_matrix
 from .lti_signals import Signal, parse_signals
 from .params import BeamTipBody
@@ -240,6 +247,7 @@ def _check_options(units: object, modes: object) -> None:
         raise TypeError(f"modes must be an integer or None, got {type(modes).__name__} {modes!r}")
 
 
+@single_threaded_blas
 def to_statespace(
     system: BeamTipBody | Discretisation,
     speed: float,
@@ -311,6 +319,7 @@ def to_statespace(
     return plant.system(speed, name)
 
 
+@single_threaded_blas
 def statespace_family(
     system: BeamTipBody | Discretisation,
     speeds: Sequence[float] | np.ndarray,

@@ -1,7 +1,8 @@
 """Frequency responses and root loci of exported models, as plottable results.
 
-python-control does the numerics (:func:`control.frequency_response`,
-:func:`control.root_locus_map`); the results here are frozen dataclasses
+python-control does the numerics (:func:`control.root_locus_map`; frequency
+responses by :func:`gyrorotor.lti_response.frequency_response`, checked against
+:func:`control.frequency_response`); the results here are frozen dataclasses
 holding the numbers, with a ``.plot()`` drawn in the dissertation's locus
 style (Fig. 2.12(b): circles at the start, crosses at the end, stable
 branches blue, unstable red, arrows in the direction of increasing gain).
@@ -15,6 +16,8 @@ from dataclasses import dataclass
 import control
 import matplotlib.pyplot as plt
 import numpy as np
+
+from .lti_response import frequency_response
 
 __all__ = [
     "ChannelResponse",
@@ -145,7 +148,7 @@ def channel_response(
             raise ValueError(f"outputs {missing} are not in the system; valid: {sys.output_labels}")
         j = sys.input_labels.index(input)
         rows = [sys.output_labels.index(o) for o in outputs]
-        h = control.frequency_response(sys, w).frdata[rows, j, :]
+        h = frequency_response(sys, w)[rows, j, :]
         mags.append(np.abs(h))
         phases.append(np.degrees(np.unwrap(np.angle(h), axis=-1)))
     return ChannelResponse(
@@ -370,8 +373,12 @@ def root_locus_plot(result: RootLocus, ax: plt.Axes | None = None) -> plt.Axes:
     states = _state(result.loci)
     for j in range(result.loci.shape[1]):
         z = result.loci[:, j]
-        for k in range(z.size - 1):
-            ax.plot(z.real[k : k + 2], z.imag[k : k + 2], color=_STATE_COLOURS[states[k + 1, j]])
+        seg = states[1:, j]  # state of segment k (from point k to k + 1)
+        cuts = np.flatnonzero(seg[1:] != seg[:-1]) + 1
+        for lo, hi in zip(np.r_[0, cuts], np.r_[cuts, seg.size], strict=True):
+            # one polyline per run of equally coloured segments (one Line2D per
+            # segment made a 400-gain locus of 24 poles take seconds to draw)
+            ax.plot(z.real[lo : hi + 1], z.imag[lo : hi + 1], color=_STATE_COLOURS[seg[lo]])
         ax.plot(z.real[0], z.imag[0], "o", mfc="none", color=_STATE_COLOURS[states[0, j]])
         ax.plot(z.real[-1], z.imag[-1], "x", color=_STATE_COLOURS[states[-1, j]])
         arc = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(z)))])

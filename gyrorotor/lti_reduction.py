@@ -17,7 +17,14 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import linear_sum_assignment
 
-from .discretisation import Discretisation, Method, as_model, check_count, check_speed
+from .discretisation import (
+    Discretisation,
+    Method,
+    as_model,
+    check_count,
+    check_speed,
+    single_threaded_blas,
+)
 from .lti import _Plant
 from .lti_damping import ModalDamping, Rayleigh
 from .params import BeamTipBody
@@ -128,6 +135,7 @@ def reduction_plot(report: ReductionReport, ax: plt.Axes | None = None) -> plt.A
     return ax
 
 
+@single_threaded_blas
 def reduction_error(
     system: BeamTipBody | Discretisation,
     modes: int,

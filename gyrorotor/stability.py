@@ -21,7 +21,14 @@ import numpy as np
 from . import regions as rg
 from ._sweepdetail import unusual_cases
 from ._tracking import grid_spectra
-from .discretisation import Discretisation, Method, as_model, check_count, discretise
+from .discretisation import (
+    Discretisation,
+    Method,
+    as_model,
+    check_count,
+    discretise,
+    single_threaded_blas,
+)
 from .modes import critical_speeds
 from .params import BeamTipBody
 from .sweep import Unusual, check_speeds
@@ -110,6 +117,7 @@ def _regions(
     )
 
 
+@single_threaded_blas
 def stability_regions(
     system: BeamTipBody | Discretisation,
     speeds: Sequence[float] | np.ndarray,
@@ -243,6 +251,7 @@ def _one_value(
     return _regions(model, grid, min(count, model.ndof), None)
 
 
+@single_threaded_blas
 def stability_map(
     system: BeamTipBody,
     parameter: Parameter,

@@ -43,7 +43,7 @@ import numpy as np
 from . import regions as rg
 from ._sweepdetail import branch_labels, orbit_index, unusual_cases, veering_regions
 from ._tracking import grid_spectra, track
-from .discretisation import Discretisation, Method, as_model, check_count
+from .discretisation import Discretisation, Method, as_model, check_count, single_threaded_blas
 from .modal import shear_energy_ratio
 from .modes import critical_speeds
 from .params import BeamTipBody
@@ -330,6 +330,7 @@ class _Progress:
             self.bar.close()
 
 
+@single_threaded_blas
 def sweep(
     system: BeamTipBody | Discretisation,
     speeds: Sequence[float] | np.ndarray,

@@ -32,7 +32,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from scipy.optimize import least_squares
 
-from .discretisation import Discretisation, Method, check_count, discretise
+from .discretisation import Discretisation, Method, check_count, discretise, single_threaded_blas
 from .modes import critical_speeds
 from .params import BeamTipBody, PhysicalityWarning
 from .tuning_targets import (
@@ -324,6 +324,7 @@ def _campbell(model: Discretisation, speeds: np.ndarray) -> np.ndarray:
     return out
 
 
+@single_threaded_blas
 def tune(
     start: BeamTipBody | Design,
     target: Target | Sequence[Target],
