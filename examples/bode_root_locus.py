@@ -7,7 +7,7 @@ from the sense axis to the sense force, F2 = -k du2c/dt, at the operating
 speed W = 1.5, as a root locus: the gain moves the lightly damped poles into
 the left half plane (active damping).
 
-Usage: ``python examples/bode_root_locus.py [OUT]`` (PNG files into OUT, default out/).
+Usage: ``python examples/bode_root_locus.py [--out DIR]`` (PNG files into DIR, default out/).
 """
 
 from __future__ import annotations
@@ -60,6 +60,6 @@ def main(out: pathlib.Path) -> list[pathlib.Path]:
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("out", nargs="?", default="out", help="folder for the PNG files")
+    parser.add_argument("--out", default="out", help="folder for the PNG files")
     for path in main(pathlib.Path(parser.parse_args().out)):
         print(path)

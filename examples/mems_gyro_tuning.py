@@ -15,7 +15,7 @@ ERRATA.md), this script
 3. plots the drive and sense Bode plots before and after (SI units), and the
    sense amplitude at the drive resonance versus spin rate (rate sensitivity).
 
-Usage: ``python examples/mems_gyro_tuning.py [OUT]`` (PNG files into OUT, default out/).
+Usage: ``python examples/mems_gyro_tuning.py [--out DIR]`` (PNG files into DIR, default out/).
 """
 
 from __future__ import annotations
@@ -127,6 +127,6 @@ def main(out: pathlib.Path) -> list[pathlib.Path]:
 
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("out", nargs="?", default="out", help="folder for the PNG files")
+    parser.add_argument("--out", default="out", help="folder for the PNG files")
     for path in main(pathlib.Path(parser.parse_args().out)):
         print(path)
