@@ -3,20 +3,26 @@
 Rows: poles of the exported systems against the published eigenvalues, SI
 poles of the Table 2.1 geometry, Coriolis cross-coupling, static response near
 the first critical speed, reduced-model accuracy and mode-matching tuning.
-Figure: Bode plots of the drive (F1 -> u1c) and Coriolis (F1 -> u2c) channels
-of the symmetric system at three speeds.
+Figures: Bode plots of the drive (F1 -> u1c) and Coriolis (F1 -> u2c) channels
+of the symmetric system at three speeds; from the examples, the Bode plots at three
+speeds and the active-damping root locus (``bode_root_locus.py``), and the MEMS
+mode-matching design before/after (``mems_gyro_tuning.py``).
 """
 
 from __future__ import annotations
 
+import contextlib
 import math
 import pathlib
 import warnings
+from io import StringIO
 
 import matplotlib
 
 matplotlib.use("Agg")
+import bode_root_locus as locus_example  # noqa: E402  (examples/ is on sys.path)
 import matplotlib.pyplot as plt  # noqa: E402
+import mems_gyro_tuning as mems_example  # noqa: E402
 import numpy as np  # noqa: E402
 
 from gyrorotor import (  # noqa: E402
@@ -101,6 +107,18 @@ def run(out: pathlib.Path) -> list[tuple]:
     fig.tight_layout()
     fig.savefig(out / "lti_bode_drive_coriolis.png", dpi=110)
     plt.close(fig)
+
+    with contextlib.redirect_stdout(StringIO()):  # the examples print their reports
+        design = mems_example.geometry_tuning()
+        mems_example.main(out)
+        locus_example.main(out)
+    before = mems_example.first_pair_hz(mems_example.START.params())
+    after = mems_example.first_pair_hz(design.params)
+    rows += [("MEMS design: 1st pair split before (Hz)", "Table 2.1 geometry", None,
+              before[1] - before[0]),
+             ("MEMS design: 1st pair split after (Hz)", "mode matching", 0.0, after[1] - after[0]),
+             ("MEMS design: beam outer size along E2 (mm)", "tuned (was 12.5)", None,
+              design.design.section.outer2 * 1e3)]
     return rows
 
 
