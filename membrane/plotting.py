@@ -115,7 +115,7 @@ def equilibrium_path_plot(path: Any, ax: Any = None) -> Any:
     ax.set_xlabel(r"voltage $\phi$ (-)")
     ax.set_ylabel(r"stretch $\lambda$ (-)")
     ax.set_title(f"equilibria, $\\chi$ = {path.chi:g}")
-    ax.legend(loc="upper left", fontsize="small")
+    ax.legend(loc="best", fontsize="small")  # the curve fills the upper left
     return ax
 
 
