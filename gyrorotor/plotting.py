@@ -219,6 +219,7 @@ def campbell_plot(result: SpeedSweep, frame: str = "rotating", ax=None) -> np.nd
         )
     if frame == "inertial":
         ax[0].plot(W, result.speeds * sf, "k--", lw=0.8, label="$\\omega = \\Omega$")
+        ax[0].plot([], [], " ", label="gaps: mixed orbit, no single\ninertial frequency")
     for a, b in result.divergence:
         ax[1].axvspan(a * sx, b * sx, color="tab:green", alpha=0.15, lw=0)
     for a, b in result.flutter:
