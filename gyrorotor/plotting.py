@@ -339,10 +339,11 @@ def chi_plot(result: SpeedSweep, labels=None, ax=None):
 
 
 def stability_map_plot(result: StabilityMap, ax=None):
-    """Critical speeds (black lines) and instability markers versus a parameter (Fig. 2.10).
+    """Critical speeds (black lines) and instability intervals versus a parameter (Fig. 2.10).
 
-    Red circles mark divergence, blue dots flutter, at the seed speeds and
-    the interval boundaries.
+    At each parameter value, a vertical bar spans each divergence interval (red)
+    and each flutter interval (blue), with a marker at its middle so that narrow
+    flutter bubbles stay visible.
 
     Parameters
     ----------
@@ -374,16 +375,19 @@ def stability_map_plot(result: StabilityMap, ax=None):
     crit = result.critical_speeds
     for k in range(crit.shape[1]):
         ax.plot(x, crit[:, k] * sx, "k-", lw=1)
-    for kind, style in (("divergence", dict(marker="o", mfc="none", color="tab:red", ms=4)),
-                        ("flutter", dict(marker=".", color="tab:blue", ms=4))):
-        xs, ys = [], []
+    width = 0.3 * float(np.min(np.diff(x))) if x.size > 1 else 0.0
+    for kind, colour, marker, dx in (("divergence", "tab:red", "o", -0.5), ("flutter", "tab:blue",
+                                                                          "d", 0.5)):
+        xs, lo, hi = [], [], []
         for v, res in zip(x, result.results, strict=True):
             for a, b in getattr(res, kind):
-                inside = result.speeds[(result.speeds >= a) & (result.speeds <= b)]
-                pts = np.union1d(inside, [a, b])
-                xs += [v] * pts.size
-                ys += list(pts * sx)
-        ax.plot(xs, ys, ls="none", label=kind, **style)
+                xs.append(v + dx * width)  # side by side where both kinds meet
+                lo.append(a * sx)
+                hi.append(b * sx)
+        xs_, lo_, hi_ = np.array(xs), np.array(lo), np.array(hi)
+        ax.vlines(xs_, lo_, hi_, colors=colour, lw=3, alpha=0.6)
+        ax.plot(xs_, 0.5 * (lo_ + hi_), ls="none", marker=marker, ms=3.5, mfc="none",
+                color=colour, label=kind)
     ax.set_xlabel(f"{result.parameter} (-)")  # every mapped parameter is nondimensional
     ax.set_ylabel(ylabel)
     ax.grid(True, alpha=0.3)
