@@ -22,6 +22,7 @@ import io
 import json
 import math
 import sys
+import warnings
 from collections.abc import Sequence
 from dataclasses import fields, replace
 
@@ -435,6 +436,10 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    sys.stderr.write(f"gyrorotor: warning: {message}\n")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI; returns the exit status (0, or 2 after an error message).
 
@@ -457,7 +462,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        args.func(args)
+        with warnings.catch_warnings():  # one line per distinct warning, no source line
+            warnings.simplefilter("default")
+            warnings.showwarning = _show_warning
+            args.func(args)
     except (ValueError, TypeError, OSError) as exc:
         message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         sys.stderr.write(f"gyrorotor: error: {message}\n")

@@ -11,6 +11,7 @@ flutter bubbles found from Krein signatures; see :mod:`gyrorotor.regions`).
 from __future__ import annotations
 
 import sys
+import warnings
 from collections.abc import Sequence
 from concurrent.futures import Executor
 from dataclasses import dataclass, replace
@@ -30,7 +31,7 @@ from .discretisation import (
     single_threaded_blas,
 )
 from .modes import critical_speeds
-from .params import BeamTipBody
+from .params import BeamTipBody, PhysicalityWarning
 from .sweep import Unusual, check_speeds
 
 __all__ = [
@@ -247,7 +248,10 @@ def _one_value(
     elements: int,
     count: int,
 ) -> StabilityRegions:
-    model = discretise(replace(params, **{parameter: value}), method=method, n=n, elements=elements)
+    with warnings.catch_warnings():  # the caller validated (and warned about) every value
+        warnings.simplefilter("ignore", PhysicalityWarning)
+        varied = replace(params, **{parameter: value})
+    model = discretise(varied, method=method, n=n, elements=elements)
     return _regions(model, grid, min(count, model.ndof), None)
 
 

@@ -147,3 +147,15 @@ def test_python_dash_m_runs_the_cli():
     done = subprocess.run([sys.executable, "-m", "gyrorotor", "spin"], capture_output=True,
                           text=True, env=env, check=False)
     assert done.returncode == 2 and done.stderr.startswith("gyrorotor: error:")
+
+
+def test_physicality_warning_is_one_line_per_value(capsys):
+    # Fig. 2.12's nu11 = 0.014 breaks the inertia triangle inequality on purpose
+    status, out, err = _run(capsys, "stability-map", "--parameter", "nu11", "--values",
+                            "0.014,0.016", "--speeds", "0:4:2", "--n", "6",
+                            "--csv")
+    assert status == 0 and out.startswith("value,kind")
+    lines = err.strip().splitlines()
+    assert len(lines) == 2
+    assert all(line.startswith("gyrorotor: warning: tip-body inertias violate") for line in lines)
+    assert "nu11=0.014" in lines[0] and "nu11=0.016" in lines[1]
