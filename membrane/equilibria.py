@@ -122,6 +122,17 @@ def _check_membrane(membrane: object) -> CircularMembrane:
     return membrane
 
 
+def _check_on_curve(owner: str, membrane: CircularMembrane, stretch: float, phi: float,
+                    what: str, hint: str = "") -> None:
+    """Raise unless ``(stretch, phi)`` is an equilibrium of ``membrane`` (residual 1e-8 chi)."""
+    ok = math.isfinite(stretch) and math.isfinite(phi) and stretch > 0
+    res = float(membrane.equilibrium_residual(stretch, phi)) if ok else math.nan
+    if not abs(res) <= 1e-8 * max(1.0, abs(membrane.chi)):
+        raise ValueError(
+            f"{owner}: {what} is not an equilibrium of this membrane (residual {res:.3g}){hint}"
+        )
+
+
 def stretch_range(membrane: CircularMembrane, stretch_max: float | None = None) -> tuple[float,
                                                                                           float]:
     """Admissible equibiaxial stretch interval ``[1, min(lock-up, stretch_max)]`` searched."""

@@ -24,7 +24,7 @@ import numpy as np
 
 from ._checks import integer
 from .actuator import CircularMembrane
-from .equilibria import Equilibrium, _check_membrane
+from .equilibria import Equilibrium, _check_membrane, _check_on_curve
 from .lti import STATES, linearize
 
 __all__ = [
@@ -214,12 +214,9 @@ def simulate_closed_loop(
     membrane = _check_membrane(membrane)
     if not isinstance(controller, PDController):
         raise TypeError(f"controller must be a PDController, got {controller!r}")
-    res = float(membrane.equilibrium_residual(controller.stretch, controller.phi))
-    if not abs(res) <= 1e-8 * max(1.0, abs(membrane.chi)):
-        raise ValueError(
-            f"controller: its operating point (stretch {controller.stretch:.6g}, phi "
-            f"{controller.phi:.6g}) is not an equilibrium of this membrane (residual {res:.3g}); "
-            "design it with pd_design(membrane, ...)")
+    _check_on_curve("controller", membrane, controller.stretch, controller.phi,
+                    f"its operating point (stretch {controller.stretch:.6g}, phi "
+                    f"{controller.phi:.6g})", "; design it with pd_design(membrane, ...)")
     n_points = integer("simulate_closed_loop", "n_points", n_points, minimum=2)
     if not (np.isfinite(t_final) and t_final > 0):
         raise ValueError(f"t_final must be finite and > 0, got {t_final!r}")

@@ -348,14 +348,7 @@ def nominal_stress(material, stretch, mode: Mode) -> np.ndarray:
     if mode not in _MODES:
         raise ValueError(f"mode must be one of {_MODES}, got {mode!r}")
     lam = _array("stretch", stretch, positive=True)
-    excess = invariant_excess(lam, mode)
-    if np.any(excess >= material.lockup_invariant):
-        i = int(np.flatnonzero(excess >= material.lockup_invariant)[0])
-        raise ValueError(
-            f"stretch {lam[i]!r} at index {i} is at or past the lock-up of "
-            f"{type(material).__name__} in {mode} loading (I1 - 3 = {excess[i]:.6g} >= "
-            f"Jm = {material.lockup_invariant:.6g})"
-        )
+    # the material itself rejects stretches at or past its lock-up (check_stretch)
     return np.asarray(_nominal_stress(material, lam, mode), dtype=float)
 
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from ._checks import instance, optional_name
 from .actuator import CircularMembrane
-from .equilibria import Equilibrium, _check_membrane
+from .equilibria import Equilibrium, _check_membrane, _check_on_curve
 
 __all__ = ["STATES", "linearize", "natural_frequency", "to_nlsys"]
 
@@ -35,11 +35,7 @@ def _jacobians(membrane: CircularMembrane, stretch: float, phi: float) -> tuple[
 
 def _check_equilibrium(owner: str, membrane: CircularMembrane, equilibrium: Any) -> None:
     instance("", "equilibrium", equilibrium, Equilibrium, "a membrane.Equilibrium")
-    res = membrane.equilibrium_residual(equilibrium.stretch, equilibrium.phi)
-    if not abs(res) <= 1e-8 * max(1.0, abs(membrane.chi)):
-        raise ValueError(
-            f"{owner}: {equilibrium} is not an equilibrium of this membrane (residual {res:.3g})"
-        )
+    _check_on_curve(owner, membrane, equilibrium.stretch, equilibrium.phi, str(equilibrium))
 
 
 def linearize(membrane: CircularMembrane, equilibrium: Equilibrium,

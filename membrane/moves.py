@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .equilibria import Equilibrium, _check_membrane
+from .equilibria import Equilibrium, _check_membrane, _check_on_curve
 from .lti import natural_frequency
 from .simulate import simulate
 
@@ -80,11 +80,7 @@ def _as_rest_state(membrane, point, name: str) -> tuple[float, float]:
     membrane = _check_membrane(membrane)
     if hasattr(point, "stretch") and hasattr(point, "phi"):
         lam, phi = float(point.stretch), float(point.phi)
-        res = float(membrane.equilibrium_residual(lam, phi)) if np.isfinite(lam + phi) and \
-            lam > 0 else np.nan
-        if not abs(res) <= 1e-8 * max(1.0, abs(membrane.chi)):
-            raise ValueError(f"{name}: {point!r} is not an equilibrium of this membrane "
-                             f"(residual {res:.3g})")
+        _check_on_curve(name, membrane, lam, phi, repr(point))
         return lam, phi
     if isinstance(point, bool) or not isinstance(point, (int, float, np.floating, np.integer)):
         raise TypeError(f"{name} must be an Equilibrium or a stretch, got {point!r}")

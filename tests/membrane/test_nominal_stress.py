@@ -44,7 +44,8 @@ def test_stress_data_round_trip_through_fit():
         ((m.NeoHookean(), LAM, "shear"), ValueError, "mode must be one of"),
         ((m.NeoHookean(), [1.0, np.nan], "uniaxial"), ValueError, "stretch must be finite"),
         ((m.NeoHookean(), [1.0, -2.0], "uniaxial"), ValueError, "stretch must be positive"),
-        ((m.Gent(Jm=10.0), [1.0, 4.0], "uniaxial"), ValueError, "lock-up of Gent"),
+        ((m.Gent(Jm=10.0), [1.0, 4.0], "uniaxial"), ValueError,
+         "Gent: stretch at or past the lock-up"),
         (("gent", LAM, "uniaxial"), TypeError, "membrane.Material"),
     ],
 )
