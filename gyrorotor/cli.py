@@ -257,11 +257,12 @@ def _save(fig_or_ax, path: str) -> None:
 
 
 def _cmd_critical(args: argparse.Namespace) -> None:
+    from .discretisation import as_model
     from .modes import critical_speeds
 
     params = parameters_from_args(args)
-    w = critical_speeds(params, n=args.n, max_speed=args.max_speed, method=args.method,
-                        elements=args.elements)
+    model = as_model(params, method=args.method, n=args.n, elements=args.elements)
+    w = critical_speeds(model, max_speed=args.max_speed)
     data = {"critical_speeds": w}
     rows = [["critical_speed"]] + [[f"{v:.10g}"] for v in w]
     if params.scales is not None:
@@ -269,18 +270,15 @@ def _cmd_critical(args: argparse.Namespace) -> None:
     text = "".join(f"{v:.6f}\n" for v in w)
     _emit(args, data, rows, text)
     if args.plot:
-        _save(_critical_plot(params, w, args), args.plot)
+        _save(_critical_plot(model, w, args.max_speed), args.plot)
 
 
-def _critical_plot(params: BeamTipBody, crit: np.ndarray, args: argparse.Namespace):
+def _critical_plot(model, crit: np.ndarray, max_speed: float):
     """Eigenvalues of ``(K - W^2 C) v = s M v`` versus W; they vanish at the critical speeds."""
     import matplotlib.pyplot as plt
     import scipy.linalg as sla
 
-    from .discretisation import as_model
-
-    model = as_model(params, method=args.method, n=args.n, elements=args.elements)
-    speeds = np.linspace(0.0, args.max_speed, 201)
+    speeds = np.linspace(0.0, max_speed, 201)
     count = min(model.ndof, max(4, crit.size + 2))
     s = np.array([sla.eigh(model.K - W * W * model.C, model.M, eigvals_only=True,
                            subset_by_index=[0, count - 1]) for W in speeds])
@@ -291,13 +289,14 @@ def _critical_plot(params: BeamTipBody, crit: np.ndarray, args: argparse.Namespa
     ax.set_yscale("symlog", linthresh=1.0)
     ax.set_xlabel("spin speed $\\hat\\Omega$ (-)")
     ax.set_ylabel("eigenvalues of $K - \\hat\\Omega^2 C$ w.r.t. $M$ (-), symlog")
-    ax.set_title(f"critical speeds: det(K - W^2 C) = 0 ({crit.size} up to {args.max_speed:g})")
+    ax.set_title(f"critical speeds: det(K - W^2 C) = 0 ({crit.size} up to {max_speed:g})")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     return ax
 
 
 def _cmd_modes(args: argparse.Namespace) -> None:
+    from .modal import inertial_frequency
     from .modes import modes
 
     if args.count < 1:
@@ -319,10 +318,9 @@ def _cmd_modes(args: argparse.Namespace) -> None:
         # same rule as SpeedSweep.inertial_frequencies: w + W forward, |w - W| backward;
         # undefined (null) for unstable modes and planar or mixed orbits (except at W = 0)
         W = float(m.speed)
-        inertial = [
-            (z.imag + W if o == "forward" else abs(z.imag - W))
-            if s == "stable" and (o in ("forward", "backward") or W == 0) else math.nan
-            for z, o, s in zip(lam, orbit, stab, strict=True)]
+        defined = (stab == "stable") & ((orbit != "planar") | (W == 0))
+        inertial = np.where(defined, inertial_frequency(lam.imag, W, orbit == "forward"),
+                            math.nan).tolist()
         for entry, value in zip(data["modes"], inertial, strict=True):
             entry["inertial"] = value
         rows = [rows[0] + ["inertial"]] + [

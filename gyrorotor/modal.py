@@ -33,6 +33,7 @@ __all__ = [
     "Orbit",
     "Stability",
     "classify_stability",
+    "inertial_frequency",
     "normalise_modes",
     "orbit_direction",
     "orbit_ratio",
@@ -235,6 +236,33 @@ def orbit_direction(u1: np.ndarray, u2: np.ndarray, rtol: float = 1e-6) -> np.nd
     out[moving & (r > rtol)] = "forward"
     out[moving & (r < -rtol)] = "backward"
     return out.astype(str)
+
+
+def inertial_frequency(frequency, speed, forward) -> np.ndarray:
+    """Inertial-frame frequency of a rotating-frame frequency (Chapter 4).
+
+    ``omega + W`` for a forward orbit, ``|omega - W|`` for a backward one.
+
+    Parameters
+    ----------
+    frequency : array_like
+        Rotating-frame frequencies ``Im(lambda)``.
+    speed : float or array_like
+        Spin speed ``W`` (broadcast against ``frequency``).
+    forward : array_like of bool
+        Whether each mode orbits forward.
+
+    Returns
+    -------
+    ndarray
+
+    Examples
+    --------
+    >>> inertial_frequency([1.0, 1.0], 1.5, [True, False])
+    array([2.5, 0.5])
+    """
+    w, W = np.asarray(frequency, dtype=float), np.asarray(speed, dtype=float)
+    return np.where(np.asarray(forward, dtype=bool), w + W, np.abs(w - W))
 
 
 def normalise_modes(model: Discretisation, q: np.ndarray, x: np.ndarray) -> np.ndarray:

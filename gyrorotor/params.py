@@ -95,7 +95,6 @@ def _check_real(name: str, value: object) -> None:
         raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
 
 
-
 def _outside_stacklevel() -> int:
     """``stacklevel`` that points a warning at the first caller outside gyrorotor.
 
@@ -113,6 +112,7 @@ def _outside_stacklevel() -> int:
             break
         frame, level = frame.f_back, level + 1
     return level
+
 
 @dataclass(frozen=True)
 class BeamTipBody:

@@ -44,7 +44,7 @@ from . import regions as rg
 from ._sweepdetail import branch_labels, orbit_index, unusual_cases, veering_regions
 from ._tracking import grid_spectra, track
 from .discretisation import Discretisation, Method, as_model, check_count, single_threaded_blas
-from .modal import shear_energy_ratio
+from .modal import inertial_frequency, shear_energy_ratio
 from .modes import critical_speeds
 from .params import BeamTipBody
 
@@ -191,7 +191,7 @@ class SpeedSweep:
         """
         w = self.frequencies
         W = self.speeds[:, None]
-        out = np.where(self.orbit >= 0, w + W, np.abs(w - W))
+        out = inertial_frequency(w, W, self.orbit >= 0)
         clear = (np.abs(self.orbit) >= MIXED_ORBIT) | (W == 0)
         return np.where(self.stable & clear, out, np.nan)
 

@@ -154,18 +154,23 @@ def _frequencies(model: Discretisation, W: float) -> np.ndarray:
     return w
 
 
-def _achieved(target: Target, model: Discretisation) -> float:
-    params = model.params
-    if isinstance(target, CriticalSpeedMargin):
-        wc = critical_speeds(model)
-        return float(wc[target.index - 1]) if wc.size >= target.index else math.inf
-    w = _frequencies(model, target.speed)
+def _require_modes(target: Target, w: np.ndarray) -> None:
+    """Raise unless the oscillating frequencies ``w`` include the target's mode or pair."""
     needed = target.mode if isinstance(target, ModeFrequency) else 2 * target.pair
     if w.size < needed:
         raise ValueError(
             f"{target!r} is invalid for this model: it has only {w.size} oscillating modes "
             f"at W = {target.speed:g} (raise n, or choose a lower mode or pair)"
         )
+
+
+def _achieved(target: Target, model: Discretisation) -> float:
+    params = model.params
+    if isinstance(target, CriticalSpeedMargin):
+        wc = critical_speeds(model)
+        return float(wc[target.index - 1]) if wc.size >= target.index else math.inf
+    w = _frequencies(model, target.speed)
+    _require_modes(target, w)
     if isinstance(target, ModeFrequency):
         if target.units == "nondimensional":
             return float(w[target.mode - 1])
@@ -418,8 +423,8 @@ def tune(
     scales = []
     for t in targets:
         if isinstance(t, (ModeMatch, FrequencySplit)):
-            _achieved(t, base)  # raises if the model has too few oscillating modes
             w = _frequencies(base, t.speed)
+            _require_modes(t, w)
             mean = 0.5 * (w[2 * t.pair - 2] + w[2 * t.pair - 1])
             scales.append(t.split if isinstance(t, FrequencySplit) and t.split > 0 else mean)
         else:
