@@ -262,7 +262,19 @@ def inertial_frequency(frequency, speed, forward) -> np.ndarray:
     array([2.5, 0.5])
     """
     w, W = np.asarray(frequency, dtype=float), np.asarray(speed, dtype=float)
-    return np.where(np.asarray(forward, dtype=bool), w + W, np.abs(w - W))
+    if not np.all(np.isfinite(W)):
+        raise ValueError(f"speed={speed!r} is invalid: must be finite")
+    fwd = np.asarray(forward)
+    if fwd.dtype != bool:
+        raise TypeError(f"forward must be booleans, got dtype {fwd.dtype}")
+    try:
+        np.broadcast_shapes(w.shape, W.shape, fwd.shape)
+    except ValueError:
+        raise ValueError(
+            f"frequency, speed and forward must broadcast together, got shapes {w.shape}, "
+            f"{W.shape} and {fwd.shape}"
+        ) from None
+    return np.where(fwd, w + W, np.abs(w - W))
 
 
 def normalise_modes(model: Discretisation, q: np.ndarray, x: np.ndarray) -> np.ndarray:

@@ -214,3 +214,19 @@ def test_plot(sym15):
 def test_bad_input(kwargs, error, match):
     with pytest.raises(error, match=match):
         modes(SYMMETRIC, **{"n": 4, **kwargs})
+
+
+def test_inertial_frequency_rule_and_bad_input():
+    from gyrorotor.modal import inertial_frequency
+
+    # Chapter 4: omega + W forward, |omega - W| backward
+    np.testing.assert_allclose(
+        inertial_frequency([0.358, 3.337, 0.5], 1.5, [True, False, False]), [1.858, 1.837, 1.0],
+        rtol=1e-15,
+    )
+    with pytest.raises(ValueError, match="speed=nan is invalid"):
+        inertial_frequency([1.0], math.nan, [True])
+    with pytest.raises(TypeError, match="forward must be booleans"):
+        inertial_frequency([1.0], 1.0, [1])
+    with pytest.raises(ValueError, match="must broadcast together"):
+        inertial_frequency([1.0, 2.0], 1.0, [True, False, True])

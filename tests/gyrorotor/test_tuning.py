@@ -125,6 +125,7 @@ def test_impossible_target_reports_failure():
         ({"target": []}, TypeError, "target="),
         ({"tolerance": 0.0}, ValueError, "tolerance=0.0"),
         ({"n": 0}, ValueError, "n=0"),
+        ({"method": "fem", "elements": 0}, ValueError, "elements=0"),
         ({"start": {"alpha": 1.0}}, TypeError, "start must be"),
         ({"target": ModeFrequency(1.0, mode=17)}, ValueError, "only 16 oscillating modes at W = 0"),
         ({"target": ModeMatch(pair=9)}, ValueError, "only 16 oscillating modes"),
