@@ -55,8 +55,9 @@ def flow_function(membrane: CircularMembrane, cos: tuple[float, ...], sin: tuple
     Returns
     -------
     casadi.Function
-        ``xf`` of shape (2, periods) (the state after each period) and ``M``,
-        the Jacobian of the last state with respect to ``x0``.
+        ``xf`` of shape (n_states, periods) (the state after each period) and ``M``,
+        the Jacobian of the last state with respect to ``x0`` (``membrane.n_states``:
+        2, plus one inelastic stretch per branch of a viscoelastic membrane).
 
     Examples
     --------
@@ -70,14 +71,15 @@ def flow_function(membrane: CircularMembrane, cos: tuple[float, ...], sin: tuple
     from membrane.periodic.waveform import Waveform
 
     shape = Waveform(0.0, 1.0, cos=cos, sin=sin)
-    x, q, s = ca.SX.sym("x", 2), ca.SX.sym("q", 3), ca.SX.sym("s")
+    dim = membrane.n_states  # [lam, lam'] plus the inelastic stretches of a viscoelastic one
+    x, q, s = ca.SX.sym("x", dim), ca.SX.sym("q", 3), ca.SX.sym("s")
     phi = q[1] + q[2] * shape.shape(multiple * s)
     ode = (multiple / q[0]) * membrane.ode(x, phi)
     grid = [2 * math.pi * (i + 1) for i in range(periods)]
     opts = {"abstol": ATOL, "reltol": RTOL, "max_num_steps": 200_000}
     integ = ca.integrator("periodic_flow", "cvodes", {"x": x, "p": q, "t": s, "ode": ode},
                           0.0, grid, opts)
-    x0, qq = ca.MX.sym("x0", 2), ca.MX.sym("q", 3)
+    x0, qq = ca.MX.sym("x0", dim), ca.MX.sym("q", 3)
     xf = integ(x0=x0, p=qq)["xf"]
     return ca.Function("flow", [x0, qq], [xf, ca.jacobian(xf[:, -1], x0)], ["x0", "q"],
                        ["xf", "M"])
@@ -296,7 +298,7 @@ def _strobe_function(membrane: CircularMembrane, cos: tuple[float, ...], sin: tu
     from membrane.periodic.waveform import Waveform
 
     shape = Waveform(0.0, 1.0, cos=cos, sin=sin)
-    x, q, s = ca.SX.sym("x", 2), ca.SX.sym("q", 3), ca.SX.sym("s")
+    x, q, s = ca.SX.sym("x", membrane.n_states), ca.SX.sym("q", 3), ca.SX.sym("s")
     ode = (1 / q[0]) * membrane.ode(x, q[1] + q[2] * shape.shape(s))
     grid = [2 * math.pi * (i + 1) for i in range(periods)]
     opts = {"abstol": ATOL, "reltol": RTOL, "max_num_steps": 50_000}
@@ -317,14 +319,15 @@ def stroboscopic(membrane: CircularMembrane, waveform: Any, omega: float, x0: An
     omega : float
         Forcing frequency.
     x0 : array_like
-        Start state ``[stretch, rate]`` at ``tau = 0``.
+        Start state ``[stretch, rate]`` at ``tau = 0`` (``[stretch, rate, xi_1, ...]``
+        for a viscoelastic membrane: ``membrane.n_states`` entries).
     periods : int
         Number of forcing periods.
 
     Returns
     -------
     numpy.ndarray
-        Shape (2, periods): the stroboscopic (Poincare) map iterates.
+        Shape (n_states, periods): the stroboscopic (Poincare) map iterates.
 
     Raises
     ------

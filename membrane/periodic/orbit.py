@@ -29,6 +29,7 @@ from membrane.periodic.harmonic import (
     scaled_function,
     tail_error,
 )
+from membrane.periodic.viscous import branch_dissipation, solve_orbit, viscous_system
 from membrane.periodic.waveform import Waveform
 
 __all__ = [
@@ -110,6 +111,10 @@ class PeriodicOrbit:
         Truncation error estimate (amplitude of the highest harmonics, in stretch).
     defect : float
         ``max |x(kT) - x(0)|`` of a CVODES run from the orbit (NaN if not computed).
+    inelastic : numpy.ndarray or None
+        Inelastic stretches ``xi_b`` at the nodes, shape (branches, N), of a
+        viscoelastic membrane (:mod:`membrane.periodic.viscous`); None if elastic.
+        Its multipliers are those of the full state ``[lam, lam', xi...]``.
 
     Examples
     --------
@@ -128,6 +133,7 @@ class PeriodicOrbit:
     multipliers: np.ndarray
     error: float
     defect: float
+    inelastic: np.ndarray | None = None
 
     @property
     def harmonics(self) -> int:
@@ -187,6 +193,9 @@ class PeriodicOrbit:
 
     @property
     def _system(self) -> HarmonicSystem:
+        if self.inelastic is not None:
+            return viscous_system(self.membrane, self.waveform.cos, self.waveform.sin,
+                                  self.harmonics, self.multiple)
         return harmonic_system(self.membrane, self.waveform.cos, self.waveform.sin,
                                self.harmonics, self.multiple)
 
@@ -218,6 +227,9 @@ class PeriodicOrbit:
         energy ``(1/2) m lam'^2 + 2u - 4 chi lam`` is periodic) gives
         ``int 4 phi^2 lam^3 lam' dtau = int c lam'^2 dtau``.  Both integrals use
         the trigonometric interpolant on 8N points (exact trapezoidal rule).
+        A viscoelastic membrane has the free energy ``u(lam, xi)`` in ``E``, and
+        ``dE/dtau = 4 phi^2 lam^3 lam' - c lam'^2 + 2 (du/dxi) . xi'``, so the
+        dissipated energy adds the dashpots' ``int -2 (du/dxi) . xi' dtau >= 0``.
 
         Returns
         -------
@@ -235,7 +247,11 @@ class PeriodicOrbit:
         t, lam, rate = self.dense(8 * self.samples.size)
         phi = np.asarray(self.waveform.values(self.omega * t), dtype=float)
         work = float(np.mean(4 * phi**2 * lam**3 * rate) * self.period)
-        dissipated = float(np.mean(self.membrane.damping * rate**2) * self.period)
+        dissipation = self.membrane.damping * rate**2
+        if self.inelastic is not None:
+            xi = np.array([resample(r, t.size) for r in self.inelastic])
+            dissipation = dissipation + branch_dissipation(self.membrane, lam, rate, xi)
+        dissipated = float(np.mean(dissipation) * self.period)
         return work, dissipated
 
     def plot(self, ax: Any = None, kind: Literal["time", "phase"] = "time") -> Any:
@@ -310,14 +326,18 @@ def make_orbit(system: HarmonicSystem, waveform: Waveform, lam: np.ndarray, omeg
     """Wrap converged samples: multipliers, error estimate, warning above ``tol``."""
     q = np.array([omega, waveform.dc, waveform.ac])
     rho, defect = floquet_multipliers(system, waveform, lam, q, method)
-    err = tail_error(lam)
-    if err > tol:
+    orbit = PeriodicOrbit(system.membrane, waveform, float(omega), system.multiple, lam.copy(),
+                          rho, tail_error(lam), defect)
+    _warn_error(orbit, tol)
+    return orbit
+
+
+def _warn_error(orbit: PeriodicOrbit, tol: float) -> None:
+    if orbit.error > tol:
         warnings.warn(
-            f"periodic orbit at omega={omega:.6g}: truncation error estimate {err:.2e} > tol "
-            f"{tol:.1e}; increase harmonics (now {system.harmonics})",
-            PeriodicAccuracyWarning, stacklevel=3)
-    return PeriodicOrbit(system.membrane, waveform, float(omega), system.multiple, lam.copy(),
-                         rho, err, defect)
+            f"periodic orbit at omega={orbit.omega:.6g}: truncation error estimate "
+            f"{orbit.error:.2e} > tol {tol:.1e}; increase harmonics (now {orbit.harmonics})",
+            PeriodicAccuracyWarning, stacklevel=4)
 
 
 def rest_equilibrium(owner: str, membrane: CircularMembrane, phi_dc: float) -> float:
@@ -444,6 +464,14 @@ def periodic_orbit(
                         f"{waveform!r}")
     else:
         waveform = waveform.scaled(dc=phi_dc, ac=phi_ac)
+    if membrane.n_inelastic:  # viscoelastic: harmonic balance over all states (viscous.py)
+        vs, z, rho, defect = solve_orbit(owner, membrane, waveform, omega, harmonics, multiple,
+                                         guess, floquet)
+        lam, xi = vs.split(z)
+        orbit = PeriodicOrbit(membrane, waveform, float(omega), multiple, lam, rho,
+                              vs.error(z), defect, xi)
+        _warn_error(orbit, tol)
+        return orbit
     system = harmonic_system(membrane, waveform.cos, waveform.sin, harmonics, multiple)
     q = np.array([omega, waveform.dc, waveform.ac])
     lam = None
