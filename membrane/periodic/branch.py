@@ -43,6 +43,7 @@ from membrane.periodic.orbit import (
     floquet_multipliers,
     periodic_orbit,
 )
+from membrane.periodic.viscous_branch import viscous_branch
 from membrane.periodic.waveform import Waveform
 
 __all__ = ["BranchPoint", "Parameter", "ResponseBranch", "continue_orbit", "frequency_response"]
@@ -116,6 +117,10 @@ class ResponseBranch:
         Period-doubling points, in path order.
     reason : str
         Why the continuation stopped.
+    inelastic : numpy.ndarray or None
+        Inelastic stretches at each point, shape (m, branches, 2H + 1), of a
+        viscoelastic membrane (then ``multipliers`` has ``2 + branches`` columns:
+        the full state); None if elastic.
 
     Examples
     --------
@@ -137,6 +142,7 @@ class ResponseBranch:
     folds: tuple[BranchPoint, ...]
     period_doublings: tuple[BranchPoint, ...]
     reason: str
+    inelastic: np.ndarray | None = None
 
     def _column(self, name: str) -> np.ndarray:
         if self.parameter == name:
@@ -217,7 +223,8 @@ class ResponseBranch:
         wf = self.waveform.scaled(dc=float(self.phi_dc[index]), ac=float(self.phi_ac[index]))
         return PeriodicOrbit(self.membrane, wf, float(self.omega[index]), self.multiple,
                              self.samples[index].copy(), self.multipliers[index].copy(),
-                             tail_error(self.samples[index]), math.nan)
+                             tail_error(self.samples[index]), math.nan,
+                             None if self.inelastic is None else self.inelastic[index].copy())
 
     def period_doubled(self, point: BranchPoint | None = None, *, points: int = 100,
                        floquet: FloquetMethod = "magnus") -> ResponseBranch:
@@ -252,6 +259,9 @@ class ResponseBranch:
                 raise ValueError("ResponseBranch.period_doubled: the branch has no period "
                                  "doubling")
             point = self.period_doublings[0]
+        if self.inelastic is not None:
+            raise ValueError("ResponseBranch.period_doubled: branch switching is not available "
+                             "for a viscoelastic membrane (its period doublings are located)")
         if not isinstance(point, BranchPoint) or point.kind != "period-doubling":
             raise TypeError(f"ResponseBranch.period_doubled: point must be a period-doubling "
                             f"BranchPoint of this branch, got {point!r}")
@@ -431,6 +441,9 @@ def continue_orbit(orbit: PeriodicOrbit, parameter: Parameter, bounds: tuple[Any
         raise ValueError(f"{owner}: the orbit's {parameter}={p0:.6g} is outside bounds "
                          f"{bounds}")
     with inp.single_thread():
+        if orbit.inelastic is not None:  # viscoelastic: all states (viscous_branch.py)
+            return viscous_branch(orbit, parameter, bounds, direction, points, floquet,
+                                  ResponseBranch, BranchPoint)
         return run_branch(orbit.membrane, orbit.waveform, orbit.omega, parameter,
                           orbit.samples, p0, bounds, direction, points, floquet, orbit.multiple)
 
@@ -489,5 +502,8 @@ def frequency_response(
     with inp.single_thread():
         start = periodic_orbit(membrane, phi_dc, phi_ac, low, waveform=waveform,
                                harmonics=harmonics, floquet=floquet, tol=tol)
+        if start.inelastic is not None:  # viscoelastic: all states (viscous_branch.py)
+            return viscous_branch(start, "omega", (low, high), 1, points, floquet,
+                                  ResponseBranch, BranchPoint)
         return run_branch(membrane, start.waveform, low, "omega", start.samples, low,
                           (low, high), 1, points, floquet, 1)

@@ -64,10 +64,10 @@ def check_viscous(owner: str, membrane: CircularMembrane) -> None:
     >>> import math, membrane as m
     >>> v = m.ViscoelasticMaterial(equilibrium=m.NeoHookean(),
     ...                            branches=[(m.NeoHookean(), 1.0, math.inf)])
-    >>> check_viscous("f", m.CircularMembrane(v, chi=1.0))
+    >>> check_viscous("f", m.CircularMembrane(v, chi=1.0))  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    ValueError: f: branch 1 of the material never relaxes (relaxation time inf): its inelastic stretch keeps its initial value, so no periodic steady state is defined; use membrane.instantaneous(xi) for the frozen branch
+    ValueError: f: branch 1 of the material never relaxes (relaxation time inf): ...
     """
     for i, tau in enumerate(membrane.relaxation_times):
         if not math.isfinite(tau):
