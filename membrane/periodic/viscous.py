@@ -133,7 +133,10 @@ class ViscousHarmonicSystem:
         mass = 1 + (2.0 / 3.0) * membrane.eta**2 * lam**-6
         rows = [mass * (acc - f[1, :].T)]
         for b in range(nb):
-            xi_rate = w * ca.mtimes(ca.DM(self.D), cols[:, 1 + b])
+            # D annihilates constants: differentiating xi - xi_0 (the same derivative)
+            # keeps the rounding of the tau-scaled row at the size of the oscillation
+            xi = cols[:, 1 + b]
+            xi_rate = w * ca.mtimes(ca.DM(self.D), xi - xi[0])
             rows.append(float(self.times[b]) * (xi_rate - f[2 + b, :].T))
         res = ca.vertcat(*rows)
         self._z, self._q = z, q
