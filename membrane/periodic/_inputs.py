@@ -29,6 +29,18 @@ def membrane_arg(owner: str, membrane: Any) -> CircularMembrane:
     return membrane
 
 
+def elastic_membrane_arg(owner: str, membrane: Any) -> CircularMembrane:
+    """An elastic membrane: a viscoelastic one raises ValueError, naming the alternatives."""
+    membrane = membrane_arg(owner, membrane)
+    if membrane.n_inelastic:
+        raise ValueError(
+            f"{owner}: not available for a viscoelastic membrane ({membrane.n_inelastic} Maxwell "
+            "branches; their dashpots make it non-conservative and add states); use "
+            "membrane.long_term() or membrane.instantaneous(xi), or for the viscoelastic orbits "
+            "m.periodic_orbit, m.frequency_response and m.continue_orbit")
+    return membrane
+
+
 def rate_scale(membrane: CircularMembrane) -> float | None:
     """rad/s per unit of nondimensional angular frequency (None without scales)."""
     s = getattr(membrane, "scales", None)

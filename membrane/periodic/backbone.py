@@ -159,7 +159,7 @@ def backbone(membrane: CircularMembrane, phi: Any, amplitudes: Any = None) -> Ba
     from membrane.periodic.orbit import rest_equilibrium
 
     owner = "backbone"
-    membrane = inp.membrane_arg(owner, membrane)
+    membrane = inp.elastic_membrane_arg(owner, membrane)
     phi = inp.voltage_arg(owner, membrane, phi, "phi")
     lam0 = rest_equilibrium(owner, membrane, phi)
     eqs = [e.stretch for e in equilibria(membrane, phi) if e.stretch > lam0 + 1e-9]

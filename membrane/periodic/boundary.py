@@ -242,7 +242,7 @@ def ac_stability_boundary(
     ('fold', [False, True])
     """
     owner = "ac_stability_boundary"
-    membrane = inp.membrane_arg(owner, membrane)
+    membrane = inp.elastic_membrane_arg(owner, membrane)
     phi_dc = inp.voltage_arg(owner, membrane, phi_dc, "phi_dc")
     if inp.is_quantity(omega):
         omegas = np.atleast_1d(inp.nondimensional(omega, "rate", inp.rate_scale(membrane),

@@ -207,3 +207,33 @@ def test_bad_guess(guess, error):
 def test_a_branch_that_never_relaxes_is_rejected():
     with pytest.raises(ValueError, match="never relaxes.*instantaneous"):
         m.periodic_orbit(_membrane(tau=math.inf), PHI_DC, PHI_AC, OMEGA, harmonics=4)
+
+
+@pytest.mark.parametrize("call", [
+    lambda mem: m.backbone(mem, PHI_DC),
+    lambda mem: m.ac_stability_boundary(mem, PHI_DC, omega=(1.0, 2.0)),
+])
+def test_elastic_only_functions_name_the_viscoelastic_alternatives(call):
+    with pytest.raises(ValueError, match="viscoelastic membrane.*long_term"):
+        call(MEM)
+
+
+def test_cli_frequency_response_of_the_viscoelastic_vhb4910():
+    import io
+
+    from membrane.cli.app import main
+
+    out = io.StringIO()
+    code = main(["frequency-response", "--physical", "vhb4910", "--prestretch", "2",
+                 "--viscoelastic", "vhb4910", "--damping", "0.05", "--phi-dc", "0.1",
+                 "--phi-ac", "0.01", "--omega", "3:3.2:0.02", "--harmonics", "6", "--csv"],
+                out=out)
+    lines = out.getvalue().splitlines()
+    assert code == 0 and lines[0].startswith("point,omega,amplitude")
+    header = lines[0].split(",")
+    first = dict(zip(header, lines[1].split(","), strict=True))
+    mem = m.CircularMembrane.from_physical(
+        m.VHB4910_VISCOELASTIC, m.VHB4910_G_EQ, m.VHB4910.permittivity, m.VHB4910.density,
+        thickness=1e-3, radius=6.35e-3, prestretch=2.0, damping=0.05)
+    orb = m.periodic_orbit(mem, 0.1, 0.01, 3.0, harmonics=6)
+    assert float(first["amplitude"]) == pytest.approx(orb.amplitude, rel=1e-6)
