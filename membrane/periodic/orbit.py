@@ -108,7 +108,8 @@ class PeriodicOrbit:
     multipliers : numpy.ndarray
         Floquet multipliers, largest modulus first.
     error : float
-        Truncation error estimate (amplitude of the highest harmonics, in stretch).
+        Truncation error estimate (amplitude of the highest harmonics, in stretch;
+        of a viscoelastic membrane, the largest over the stretch and every ``xi_b``).
     defect : float
         ``max |x(kT) - x(0)|`` of a CVODES run from the orbit (NaN if not computed).
     inelastic : numpy.ndarray or None

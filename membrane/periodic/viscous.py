@@ -44,7 +44,7 @@ from membrane.actuator.membrane import CircularMembrane
 from membrane.periodic.harmonic import PARAMETERS, differentiation_matrix, resample, tail_error
 
 __all__ = [
-    "ViscousHarmonicSystem", "branch_dissipation", "check_viscous", "solve_orbit",
+    "ViscousHarmonicSystem", "branch_dissipation", "check_viscous", "expm_batch", "solve_orbit",
     "viscous_system",
 ]
 
@@ -149,6 +149,7 @@ class ViscousHarmonicSystem:
         #: ``ode_jacobian(x, phi) -> df/dx`` of the full first-order system, mapped over nodes.
         self.ode_jacobian = ca.Function("ode_jacobian", [x, u],
                                         [ca.jacobian(membrane.ode(x, u), x)])
+        self._maps: dict[int, ca.Function] = {}
 
     # ----------------------------------------------------------------- layout
     def split(self, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -513,7 +514,10 @@ class ViscousHarmonicSystem:
         return rho[np.argsort(-np.abs(rho))], defect
 
     def _jacobians(self, x: np.ndarray, phi: np.ndarray) -> np.ndarray:
-        a = np.asarray(self.ode_jacobian.map(x.shape[1])(x, phi.reshape(1, -1)), dtype=float)
+        count = x.shape[1]
+        if count not in self._maps:  # building a map costs more than evaluating it
+            self._maps[count] = self.ode_jacobian.map(count)
+        a = np.asarray(self._maps[count](x, phi.reshape(1, -1)), dtype=float)
         d = x.shape[0]
         return a.reshape(d, -1, d).transpose(1, 0, 2)  # [j] = A at point j
 
@@ -540,8 +544,6 @@ class ViscousHarmonicSystem:
         >>> vs.magnus_monodromy(np.full(18, mem.prestretch), np.array([1.0, 0, 0])).shape
         (3, 3)
         """
-        from scipy.linalg import expm
-
         m = intervals or max(64, 4 * self.n)
         w = q[0] / self.multiple
         h = 2 * np.pi / m
@@ -565,7 +567,7 @@ class ViscousHarmonicSystem:
         phi = q[1] + q[2] * np.asarray(wf.shape(self.multiple * s), dtype=float)
         a = self._jacobians(np.vstack(rows), phi) / w
         a1, a2 = a[0::2], a[1::2]
-        steps = expm(0.5 * h * (a1 + a2) + (math.sqrt(3) / 12) * h**2 * (a2 @ a1 - a1 @ a2))
+        steps = expm_batch(0.5 * h * (a1 + a2) + (math.sqrt(3) / 12) * h**2 * (a2 @ a1 - a1 @ a2))
         eye = np.eye(a.shape[1])
         while steps.shape[0] > 1:
             if steps.shape[0] % 2:
@@ -606,6 +608,43 @@ class ViscousHarmonicSystem:
         k = np.abs(np.fft.fftfreq(n, 1.0 / n))
         centroid = np.einsum("k,kcm->m", k, spec) / np.einsum("kcm->m", spec)
         return np.exp(mu[np.argsort(centroid)[:d]] * 2 * np.pi / w)
+
+
+def expm_batch(x: np.ndarray) -> np.ndarray:
+    """Matrix exponentials of a stack (m, d, d): scaling and squaring, Taylor degree 12.
+
+    The stack is scaled by one power of two to 1-norms <= 1/4 (truncation below
+    1e-17), so the whole batch is a few vectorised matrix products.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Shape (m, d, d).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``exp(x[i])`` for every ``i``.
+
+    Examples
+    --------
+    >>> from scipy.linalg import expm
+    >>> x = np.random.default_rng(0).normal(size=(4, 3, 3)) * 3
+    >>> bool(np.allclose(expm_batch(x), [expm(a) for a in x], rtol=1e-12, atol=0))
+    True
+    """
+    x = np.asarray(x, dtype=float)
+    norm = float(np.max(np.sum(np.abs(x), axis=-2), initial=0.0))
+    squarings = max(0, math.ceil(math.log2(norm / 0.25))) if norm > 0 else 0
+    y = x / 2.0**squarings
+    term = np.broadcast_to(np.eye(x.shape[-1]), x.shape).copy()
+    out = term.copy()
+    for k in range(1, 13):
+        term = term @ y / k
+        out += term
+    for _ in range(squarings):
+        out = out @ out
+    return out
 
 
 @functools.lru_cache(maxsize=32)
