@@ -237,3 +237,17 @@ def test_cli_frequency_response_of_the_viscoelastic_vhb4910():
         thickness=1e-3, radius=6.35e-3, prestretch=2.0, damping=0.05)
     orb = m.periodic_orbit(mem, 0.1, 0.01, 3.0, harmonics=6)
     assert float(first["amplitude"]) == pytest.approx(orb.amplitude, rel=1e-6)
+
+
+def test_period_doublings_of_a_viscoelastic_branch_have_a_multiplier_minus_one():
+    v = m.ViscoelasticMaterial(equilibrium=m.Gent(Jm=138.8),
+                               branches=[(m.NeoHookean(), 0.3, 50.0)])
+    mem = m.CircularMembrane(v, chi=1.0, damping=0.05)
+    w = m.natural_frequency(mem, m.equilibria(mem, PHI_DC)[0])
+    frc = m.frequency_response(mem, PHI_DC, 0.1, omega=(1.8 * w, 2.3 * w), harmonics=8,
+                               points=60)
+    assert len(frc.period_doublings) == 2 and all(p.converged for p in frc.period_doublings)
+    for p in frc.period_doublings:
+        assert 1.9 * w < p.value < 2.1 * w  # the principal parametric resonance
+        orb = m.periodic_orbit(mem, PHI_DC, 0.1, p.value, harmonics=8, guess=p.samples)
+        assert np.min(np.abs(orb.multipliers + 1)) < 1e-6
