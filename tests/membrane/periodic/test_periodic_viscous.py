@@ -251,3 +251,14 @@ def test_period_doublings_of_a_viscoelastic_branch_have_a_multiplier_minus_one()
         assert 1.9 * w < p.value < 2.1 * w  # the principal parametric resonance
         orb = m.periodic_orbit(mem, PHI_DC, 0.1, p.value, harmonics=8, guess=p.samples)
         assert np.min(np.abs(orb.multipliers + 1)) < 1e-6
+
+
+def test_any_waveform_orbit_equals_cvodes_and_balances_energy():
+    wf = m.Waveform(PHI_DC, 0.04, cos=(1.0, 0.0, 0.3), sin=(0.0, 0.2))
+    orb = m.periodic_orbit(MEM, PHI_DC, 0.04, 1.7, waveform=wf, harmonics=20)
+    assert orb.stable and orb.error < 1e-10
+    x0 = _full_state(orb)
+    strobe = stroboscopic(MEM, orb.waveform, orb.omega, x0, 60)
+    assert np.max(np.abs(strobe - x0[:, None])) < 1e-8
+    work, dissipated = orb.energy_balance()
+    assert abs(work - dissipated) < 1e-8 * abs(work)
