@@ -29,7 +29,8 @@ from membrane.periodic.harmonic import (
     scaled_function,
     tail_error,
 )
-from membrane.periodic.viscous import branch_dissipation, solve_orbit, viscous_system
+from membrane.periodic.viscous import branch_dissipation, viscous_system
+from membrane.periodic.viscous_orbit import solve_orbit
 from membrane.periodic.waveform import Waveform
 
 __all__ = [

@@ -22,6 +22,7 @@ import numpy as np
 from membrane.actuator.continuation import continuation
 from membrane.periodic.orbit import PeriodicAccuracyWarning, PeriodicOrbit, extrema
 from membrane.periodic.viscous import ViscousHarmonicSystem, viscous_system
+from membrane.periodic.viscous_floquet import multipliers
 
 __all__ = ["viscous_branch"]
 
@@ -55,7 +56,7 @@ def _locate_pd(system: ViscousHarmonicSystem, q0: np.ndarray, i_q: int, y0: np.n
         z = system.solve(y[:-1], q)
         if z is None:
             return best
-        g = _pd_test(system.multipliers(z, q, method)[0])
+        g = _pd_test(multipliers(system, z, q, method)[0])
         best = (z, float(y[-1]), False)
         if abs(b - a) * abs(y1[-1] - y0[-1]) < 1e-11 or g == 0:
             return z, float(y[-1]), True
@@ -141,7 +142,7 @@ def viscous_branch(orbit: PeriodicOrbit, parameter: str, bounds: tuple[float, fl
     for i, (z, pp) in enumerate(zip(zs, path.p, strict=True)):
         q = q0.copy()
         q[i_q] = pp
-        rho[i] = system.multipliers(z, q, floquet)[0]
+        rho[i] = multipliers(system, z, q, floquet)[0]
     folds = tuple(point_class("fold", f.p, f.index, system.split(root * f.x)[0],
                               _half_range(system.split(root * f.x)[0]), f.converged)
                   for f in path.folds)

@@ -17,6 +17,7 @@ import membrane as m
 from membrane.periodic.floquet import stroboscopic
 from membrane.periodic.harmonic import resample
 from membrane.periodic.viscous import viscous_system
+from membrane.periodic.viscous_floquet import _jacobians
 
 PHI_DC, PHI_AC, OMEGA = 0.2, 0.02, 2.0
 
@@ -134,7 +135,7 @@ def test_floquet_methods_agree_on_the_full_state():
     orb = m.periodic_orbit(MEM, PHI_DC, 0.05, 4.0, harmonics=16)
     vs = viscous_system(MEM, (1.0,), (), 16, 1)
     z = vs.join(orb.stretch, orb.inelastic)
-    blocks = vs._jacobians(vs.state(z, 4.0), vs.phi(np.array([4.0, PHI_DC, 0.05])))
+    blocks = _jacobians(vs, vs.state(z, 4.0), vs.phi(np.array([4.0, PHI_DC, 0.05])))
     det = math.exp(np.mean(np.trace(blocks, axis1=1, axis2=2)) * orb.period)
     assert np.prod(rho["monodromy"]).real == pytest.approx(det, rel=1e-7)
 
