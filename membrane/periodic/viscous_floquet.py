@@ -5,9 +5,8 @@ on all ``2 + n`` states: the CVODES monodromy matrix (forward sensitivities of
 :func:`membrane.periodic.floquet.flow_function`, also the shooting defect), a
 fourth-order Magnus product along the trigonometric interpolant of the orbit
 (:func:`expm_batch` for the steps), and Hill's method on the samples.  The
-Magnus product assumes steps that resolve the fastest rate: very short
-relaxation times (``tau`` much below the step ``2 pi / (4 N Omega)``) need the
-CVODES monodromy (BDF).
+three agree to 1e-8 in the tests, also for a stiff branch (``tau = 1e-4``, far
+below the Magnus step); the CVODES monodromy is the reference.
 """
 
 from __future__ import annotations
