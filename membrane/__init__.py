@@ -58,7 +58,7 @@ _PUBLIC: dict[str, tuple[str, ...]] = {
         "FitResult", "drucker_check", "fit", "nominal_stress",
     ),
     "membrane.hybrid.bvp": (
-        "Annulus", "AnnulusFailure",
+        "Annulus", "AnnulusFailure", "HybridAccuracyWarning",
     ),
     "membrane.hybrid.model": (
         "HybridMembrane",

@@ -17,9 +17,11 @@ conditions are ``lam_t(0) = lam_a`` (continuity of radius at the interface) and
 ``s_r(0) = W_1(lam_a, lam_a) - phi^2 lam_a^3`` then gives the voltage
 explicitly, so the branch is parametrised by ``lam_a`` and never by voltage.
 
-Two independent solvers: shooting on the unknown ``q = lam_r(0)`` with a CVODES
-integrator and its forward sensitivities (:func:`shoot`), and
-``scipy.integrate.solve_bvp`` collocation (:func:`solve_collocation`).
+Three solvers: Chebyshev collocation with Newton on the exact Jacobian
+(:meth:`Annulus.solve_spectral`, :mod:`membrane.hybrid.spectral`; the fast one,
+with an error estimate), shooting on the unknown ``q = lam_r(0)`` with a CVODES
+integrator and its variational equations (:meth:`Annulus.shoot`; the reference),
+and ``scipy.integrate.solve_bvp`` collocation (:meth:`Annulus.solve_collocation`).
 """
 
 from __future__ import annotations
@@ -34,8 +36,16 @@ from scipy.integrate import solve_bvp
 
 from membrane._checks import finite_array, integer, real
 from membrane._fastcall import fast
+from membrane.hybrid.spectral import (
+    ORDERS,
+    SpectralSolution,
+    annulus_functions,
+    chebyshev_grid,
+    collocate,
+)
+from membrane.materials.hyperelastic import Material
 
-__all__ = ["Annulus", "AnnulusFailure"]
+__all__ = ["Annulus", "AnnulusFailure", "HybridAccuracyWarning", "check_stretches"]
 
 #: CVODES tolerances of the shooting integrator.
 ODE_TOL = 1e-12
@@ -60,6 +70,55 @@ class AnnulusFailure(ValueError):
     Traceback (most recent call last):
     ...
     membrane.hybrid.bvp.AnnulusFailure: annulus: start q0=-0.1 is not admissible at lam_a=2.5
+    """
+
+
+def check_stretches(material: Any, lam1: Any, lam2: Any) -> None:
+    """``material.check_stretch(lam1, lam2)``, with a fast path for admissible stretches.
+
+    For a library material (whose ``check_stretch`` is the base class's) the
+    admissible case is decided by one vectorised test of positivity, finiteness and
+    ``I1 - 3 < Jm``; only a failing case (or a user override) calls the full check,
+    which raises with its message.
+
+    Parameters
+    ----------
+    material : membrane.Material
+        The material.
+    lam1, lam2 : float or ndarray
+        In-plane principal stretches (broadcast).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> check_stretches(m.Gent(Jm=138.8), 2.0, 3.0)  # admissible: returns None
+    >>> check_stretches(m.Gent(Jm=138.8), 9.0, 9.0)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: Gent: stretch at or past the lock-up I1 - 3 >= Jm = 138.8 ...
+    """
+    if type(material).check_stretch is Material.check_stretch:
+        jm = material.lockup_invariant
+        with np.errstate(all="ignore"):
+            a, b = np.asarray(lam1, float), np.asarray(lam2, float)
+            i1 = a * a + b * b + 1.0 / (a * b) ** 2
+            ok = np.all((a > 0) & (b > 0) & np.isfinite(i1) & (i1 - 3 < jm))
+        if ok:
+            return
+    material.check_stretch(lam1, lam2)
+
+
+class HybridAccuracyWarning(UserWarning):
+    """The error estimate of a hybrid solution exceeds the collocation tolerance.
+
+    Examples
+    --------
+    >>> import warnings, membrane as m
+    >>> from membrane.hybrid import spectral
+    >>> a = m.Annulus(m.Gent(Jm=138.8), 4.8)
+    >>> sol = a.solve_spectral(3.5, 2.0, orders=(8,))  # far too few nodes
+    >>> bool(sol.error > spectral.COLLOCATION_TOL)
+    True
     """
 
 
@@ -94,6 +153,95 @@ class Annulus:
     def __getstate__(self) -> dict[str, Any]:
         return {"material": self.material, "ratio": self.ratio, "length": self.length}
 
+    # --------------------------------------------------- spectral collocation
+    @functools.cached_property
+    def _solutions(self) -> dict[float, dict[float, SpectralSolution]]:
+        """Spectral solutions by prestretch and active stretch: warm starts and profiles."""
+        return {}
+
+    def solve_spectral(self, lam_a: float, prestretch: float, q0: float | None = None,
+                       orders: tuple[int, ...] | None = None) -> SpectralSolution:
+        """Solve the annulus by Chebyshev collocation (Newton, exact Jacobian, error estimate).
+
+        The start is the tangent predictor from the nearest solution solved
+        before at the same pre-stretch; without one, the quadratic in ``s``
+        with ``lam_r(0) = q0`` (or the straight line).  See
+        :mod:`membrane.hybrid.spectral` for the method and its error estimate.
+
+        Parameters
+        ----------
+        lam_a : float
+            Active stretch (hoop stretch at the interface).
+        prestretch : float
+            Hoop stretch held by the ring.
+        q0 : float, optional
+            Guess of ``lam_r(R1+)`` when no neighbouring solution is known.
+        orders : tuple of int, optional
+            Node counts to try (ascending, each >= 4); default
+            :data:`membrane.hybrid.spectral.ORDERS`.
+
+        Returns
+        -------
+        SpectralSolution
+            ``.q``, ``.dq`` (as :meth:`shoot`), ``.error`` (estimated error of
+            the stretches) and ``.profile(s)``.
+
+        Raises
+        ------
+        AnnulusFailure
+            If Newton finds no admissible solution, or the solution is at or past
+            the lock-up.
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> a = m.Annulus(m.Gent(Jm=138.8), 4.8)
+        >>> sol = a.solve_spectral(2.5, 2.0)
+        >>> bool(abs(sol.q - a.shoot(2.5, 2.0, 2.0)[0]) < 1e-10), sol.error < 1e-10
+        (True, True)
+        """
+        owner = "Annulus.solve_spectral"
+        lam_a = real(owner, "lam_a", lam_a, positive=True)
+        prestretch = real(owner, "prestretch", prestretch, positive=True)
+        if q0 is not None:
+            q0 = real(owner, "q0", q0, positive=True)
+        if orders is not None:
+            if not (isinstance(orders, tuple) and orders
+                    and all(isinstance(n, int) and not isinstance(n, bool) and n >= 4
+                            for n in orders) and list(orders) == sorted(orders)):
+                raise ValueError(f"{owner}: orders must be a non-empty ascending tuple of "
+                                 f"ints >= 4, got {orders!r}")
+        check_stretches(self.material, lam_a, lam_a)
+        check_stretches(self.material, prestretch, prestretch)
+        known = self._solutions.setdefault(prestretch, {})
+        sol = known.get(lam_a)
+        if sol is not None and (orders is None or sol.grid.n in orders):
+            return sol
+        guess = None
+        if known:
+            near = known[min(known, key=lambda lam: abs(lam - lam_a))]
+            guess = (near.y + near.t * (lam_a - near.lam_a), near.grid.n)
+        elif q0 is not None:
+            grid = chebyshev_grid(self.length, (orders or ORDERS)[0])
+            s, L = grid.s, self.length  # noqa: N806
+            curve = (prestretch - lam_a - (q0 - lam_a) * L) / L**2
+            guess = (lam_a + (q0 - lam_a) * s + curve * s**2, grid.n)
+        sol = collocate(self.material, self.length, lam_a, prestretch, guess, orders)
+        if sol is None:
+            raise AnnulusFailure(f"annulus collocation found no admissible solution at "
+                                 f"lam_a={lam_a!r}; the state is near the lock-up or lam_r -> 0")
+        lam_r = sol.grid.ip @ sol.y
+        try:
+            check_stretches(self.material, lam_r, sol.y)
+        except ValueError as exc:
+            raise AnnulusFailure(f"annulus solution at lam_a={lam_a!r} is inadmissible: "
+                                 f"{exc}") from None
+        if len(known) > 4096:
+            known.clear()
+        if orders is None:
+            known[lam_a] = sol
+        return sol
+
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__dict__.update(state)
 
@@ -124,7 +272,6 @@ class Annulus:
             "dae": dae,
             "end": ca.Function("end", [y0], [yf[:2], ca.reshape(yf[2:], 2, 2)]),
             "rhs": ca.Function("rhs", [y], [rhs, ca.jacobian(rhs, y)]),
-            "stress": ca.Function("stress", [lr, lt], [w1, w2, w11, w12]),
         }
 
     def stress(self, lam_r: Any, lam_t: Any) -> tuple[np.ndarray, ...]:
@@ -148,11 +295,14 @@ class Annulus:
 
     def _stress(self, lam_r: Any, lam_t: Any) -> tuple[np.ndarray, ...]:
         """:meth:`stress` without the check (the caller has checked the stretches)."""
+        if isinstance(lam_r, float) and isinstance(lam_t, float):
+            return tuple(fast(annulus_functions(self.material)["stress"]).scalars(lam_r, lam_t))
         a, b = np.broadcast_arrays(np.asarray(lam_r, float), np.asarray(lam_t, float))
         n = max(a.size, 1)
         maps = self._grids.setdefault("stress", {})
         if n not in maps:
-            maps[n] = self._fun["stress"] if n == 1 else self._fun["stress"].map(n)
+            stress = annulus_functions(self.material)["stress"]
+            maps[n] = stress if n == 1 else stress.map(n)
         out = fast(maps[n])(a.ravel(), b.ravel())
         return tuple(o.reshape(a.shape) for o in out)
 

@@ -23,6 +23,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -31,12 +32,21 @@ from scipy.optimize import brentq
 
 from membrane._checks import real
 from membrane.actuator.scales import VHB4910
-from membrane.hybrid.bvp import Annulus, AnnulusFailure
+from membrane.hybrid.bvp import (
+    ODE_TOL,
+    Annulus,
+    AnnulusFailure,
+    HybridAccuracyWarning,
+    check_stretches,
+)
 from membrane.hybrid.results import HybridBranch, HybridPoint, HybridProfile
+from membrane.hybrid.spectral import COLLOCATION_TOL
 
 __all__ = ["HybridMembrane"]
 
 _PROFILE_POINTS = 121
+#: Annulus solvers: Chebyshev collocation (fast, with an error estimate) and CVODES shooting.
+METHODS = ("spectral", "shooting")
 
 
 def _positive(name: str, value: Any) -> float:
@@ -67,6 +77,11 @@ class HybridMembrane:
         Small-strain shear modulus mu (Pa); default VHB 4910, 16.92 kPa.
     permittivity : float
         Permittivity ``eps = eps_r eps_0`` (F/m); default VHB 4910, 4.14 eps_0.
+    method : {"spectral", "shooting"}
+        Annulus solver: Chebyshev collocation with Newton on the exact Jacobian
+        and an error estimate (default, about 1 ms per branch point), or shooting
+        with CVODES at 1e-12 (the reference, about 10 times slower).  The results
+        agree to about 1e-11 in stretch.
 
     Examples
     --------
@@ -83,8 +98,12 @@ class HybridMembrane:
     thickness: float = 1e-3
     shear_modulus: float = VHB4910.shear_modulus
     permittivity: float = VHB4910.permittivity
+    method: str = "spectral"
 
     def __post_init__(self) -> None:
+        if self.method not in METHODS:
+            raise ValueError(f"HybridMembrane: method must be one of {METHODS}, got "
+                             f"{self.method!r}")
         if not callable(getattr(self.material, "energy", None)):
             raise TypeError(
                 f"HybridMembrane: material must have a casadi energy(lam1, lam2), got "
@@ -177,22 +196,51 @@ class HybridMembrane:
     def _solve(self, lam_a: float, q0: float) -> tuple[float, float, float, float]:
         """(q, phi^2, d phi^2/d lam_a, dq/d lam_a) at active stretch ``lam_a``."""
         an = self._annulus
-        q, dq = an.shoot(lam_a, self.prestretch, q0)
-        sr, _, w11, w12 = an.stress(q, lam_a)
-        s_a, _, a11, a12 = an.stress(lam_a, lam_a)
+        if self.method == "spectral":
+            sol = an.solve_spectral(lam_a, self.prestretch, q0)
+            q, dq = sol.q, sol.dq
+        else:
+            q, dq = an.shoot(lam_a, self.prestretch, q0)
+        # both solvers have checked q and lam_a against the lock-up
+        sr, _, w11, w12 = an._stress(float(q), float(lam_a))
+        s_a, _, a11, a12 = an._stress(float(lam_a), float(lam_a))
         phi2 = (float(s_a) - float(sr)) / lam_a**3
         dphi2 = (float(a11 + a12) - float(w11) * dq - float(w12)) / lam_a**3 - 3 * phi2 / lam_a
         return q, phi2, dphi2, dq
+
+    def _spectral_solution(self, lam_a: float, q: float) -> Any:
+        """The collocation solution with ``lam_r(R1+) = q`` at ``lam_a`` (re-solved if gone)."""
+        an = self._annulus
+        sol = an._solutions.get(self.prestretch, {}).get(float(lam_a))
+        if sol is None or sol.q != q:
+            sol = an.solve_spectral(lam_a, self.prestretch, q)
+        return sol
+
+    def _errors(self, lam_a: float, q: float, phi2: float) -> tuple[float, float]:
+        """Estimated errors: of the stretches (``lam_r(R1+)``, profiles) and of phi^2."""
+        if self.method == "spectral":
+            err_q = self._spectral_solution(lam_a, q).error
+        else:  # nominal: the CVODES tolerance, not an estimate
+            err_q = ODE_TOL * max(1.0, q)
+        w11 = float(self._annulus._stress(float(q), float(lam_a))[2])
+        return err_q, abs(w11) * err_q / lam_a**3
+
+    def _voltage_error(self, phi2: float, err_phi2: float) -> float:
+        """Error of the voltage (V) from that of phi^2 (``sqrt(phi^2 + e) - phi``, finite at 0)."""
+        phi = math.sqrt(max(phi2, 0.0))
+        return self.voltage_scale * err_phi2 / (math.sqrt(max(phi2, 0.0) + err_phi2) + phi)
 
     def _point(self, lam_a: float, q: float, phi2: float, dphi2: float,
                arr: dict[str, Any] | None = None) -> HybridPoint:
         phi = math.sqrt(max(phi2, 0.0))
         arr = self._profile_arrays(lam_a, q) if arr is None else arr
+        err_q, err_phi2 = self._errors(lam_a, q, phi2)
         return HybridPoint(
             stretch=float(lam_a), phi=phi, voltage=phi * self.voltage_scale,
             stable=bool(dphi2 > 0), taut=bool(arr["min_stress"] > 0 and phi2 >= 0),
             interface_radial_stretch=float(q), ring_radial_stretch=float(arr["lam_r"][-1]),
             interface_force=float(arr["s_r"][0]) * self.force_scale,
+            stretch_error=err_q, voltage_error=self._voltage_error(phi2, err_phi2),
         )
 
     def __getstate__(self) -> dict[str, Any]:
@@ -217,10 +265,13 @@ class HybridMembrane:
     def _compute_profile(self, lam_a: float, q: float) -> dict[str, Any]:
         an = self._annulus
         s = np.linspace(0.0, an.length, _PROFILE_POINTS)
-        lam_t, lam_r = an.profile(lam_a, q, s)
+        if self.method == "spectral":
+            lam_t, lam_r = self._spectral_solution(lam_a, q).profile(s)
+        else:
+            lam_t, lam_r = an.profile(lam_a, q, s)
         if not np.all(lam_r > 0):
             raise AnnulusFailure(f"annulus: lam_r <= 0 at lam_a={lam_a!r}")
-        self.material.check_stretch(lam_r, lam_t)
+        check_stretches(self.material, lam_r, lam_t)
         s_r, s_t, w11, _ = an._stress(lam_r, lam_t)
         if not np.all(w11 > 0):
             raise AnnulusFailure(f"annulus loses ellipticity (W_rr <= 0) at lam_a={lam_a!r}")
@@ -228,7 +279,7 @@ class HybridMembrane:
                 "s_r": s_r, "s_t": s_t, "min_stress": float(min(s_r.min(), s_t.min()))}
 
     def _min_stress(self, lam_a: float, q0: float) -> float:
-        q, _ = self._annulus.shoot(lam_a, self.prestretch, q0)
+        q = self._solve(lam_a, q0)[0]
         return self._profile_arrays(lam_a, q)["min_stress"]
 
     # ------------------------------------------------------------- branch
@@ -292,6 +343,12 @@ class HybridMembrane:
                 end = min((1 + overshoot) * max(fold.stretch, onset.stretch), lam_stop)
         pts = [self._point(r[0], r[1], r[2], r[3], r[5]) for r in rows]
         pts = sorted(pts + [p for p in (fold, onset) if p is not None], key=lambda p: p.stretch)
+        worst = max(pts, key=lambda p: p.stretch_error)
+        if self.method == "spectral" and worst.stretch_error > COLLOCATION_TOL:
+            warnings.warn(HybridAccuracyWarning(
+                f"HybridMembrane.branch: estimated stretch error {worst.stretch_error:.2g} "
+                f"exceeds the collocation tolerance {COLLOCATION_TOL:.0e} (worst at active "
+                f"stretch {worst.stretch:.6g}); use method='shooting' to check"), stacklevel=2)
         return HybridBranch.from_points(self, pts, fold, onset)
 
     def fold(self) -> HybridPoint:
@@ -342,7 +399,8 @@ class HybridMembrane:
             i = int(np.flatnonzero(b.valid)[-1])
             return HybridPoint(float(b.stretch[i]), float(b.phi[i]), float(b.voltage[i]), True,
                                True, float(b.interface_radial_stretch[i]),
-                               float(b.ring_radial_stretch[i]), float(b.interface_force[i]))
+                               float(b.ring_radial_stretch[i]), float(b.interface_force[i]),
+                               float(b.stretch_error[i]), float(b.voltage_error[i]))
         return min(cands, key=lambda p: p.stretch)
 
     def active_stretch(self, voltage: float) -> float:
@@ -434,6 +492,14 @@ class HybridMembrane:
 
     def _make_profile(self, lam: float, q: float, phi2: float, dphi2: float) -> HybridProfile:
         arr = self._profile_arrays(lam, q)
+        err_q, err_phi2 = self._errors(lam, q, phi2)
+        # the voltage fixes phi^2: its error moves the active stretch by err / (d phi^2/d lam)
+        err = max(err_q, err_phi2 / dphi2 if dphi2 > 0 else math.inf)
+        if self.method == "spectral" and err > COLLOCATION_TOL:
+            warnings.warn(HybridAccuracyWarning(
+                f"HybridMembrane.profile: estimated stretch error {err:.2g} exceeds the "
+                f"collocation tolerance {COLLOCATION_TOL:.0e} at active stretch {lam:.6g}"),
+                stacklevel=3)
         r1 = self.undeformed_active_radius
         r_act = np.linspace(0.0, r1, 25)[:-1]
         one = np.ones_like(r_act)
@@ -445,4 +511,4 @@ class HybridMembrane:
                 [r_act, arr["R"]]), lam_r=lam_r, lam_t=lam_t, lam_z=1 / (lam_r * lam_t),
             s_r=np.concatenate([arr["s_r"][0] * one, arr["s_r"]]),
             s_t=np.concatenate([arr["s_r"][0] * one, arr["s_t"]]),
-            active_radius=r1, taut=point.taut, stable=point.stable)
+            active_radius=r1, taut=point.taut, stable=point.stable, stretch_error=err)

@@ -44,6 +44,11 @@ class HybridPoint:
         ``lam_r`` just outside the interface and at the ring.
     interface_force : float
         Radial force the annulus exerts on the active disk (N).
+    stretch_error : float
+        Estimated error of the annulus stretches (``lam_r(R1+)`` and the profile);
+        for ``method="shooting"`` the nominal CVODES tolerance.
+    voltage_error : float
+        The resulting error of ``voltage`` (V).
 
     Examples
     --------
@@ -62,6 +67,8 @@ class HybridPoint:
     interface_radial_stretch: float
     ring_radial_stretch: float
     interface_force: float
+    stretch_error: float = 0.0
+    voltage_error: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -86,6 +93,10 @@ class HybridProfile:
         Undeformed electrode radius R1 (m).
     taut, stable : bool
         Both principal stresses tensile; stable under voltage control.
+    stretch_error : float
+        Estimated error of the stretches: of the active stretch found for the
+        voltage and of the annulus profile (nominal CVODES tolerance for
+        ``method="shooting"``).
 
     Examples
     --------
@@ -108,6 +119,7 @@ class HybridProfile:
     active_radius: float
     taut: bool
     stable: bool
+    stretch_error: float = 0.0
 
     def plot(self, ax: Any = None) -> Any:
         """Draw the profiles (:func:`hybrid_profile_plot`); returns the Axes.
@@ -158,6 +170,10 @@ class HybridBranch:
         Snap-through of the single-active model (only stretch/voltage/phi are meaningful).
     prestretch, active_radius : float
         Pre-stretch and undeformed active radius (m).
+    stretch_error, voltage_error : ndarray
+        Estimated error of the annulus stretches at every point and of the
+        voltage (V) that follows; ``HybridAccuracyWarning`` when a stretch error
+        exceeds ``membrane.hybrid.spectral.COLLOCATION_TOL``.
 
     Examples
     --------
@@ -185,6 +201,8 @@ class HybridBranch:
     single_active_fold: HybridPoint | None
     prestretch: float
     active_radius: float
+    stretch_error: np.ndarray | None = None
+    voltage_error: np.ndarray | None = None
 
     @property
     def lam_z(self) -> np.ndarray:
@@ -253,7 +271,9 @@ class HybridBranch:
             radius=radius, lam_r=np.array(lam_r), lam_t=np.array(lam_t), fold=fold,
             wrinkling=wrinkling, single_active_voltage=phi_s * membrane.voltage_scale,
             single_active_fold=single_fold, prestretch=membrane.prestretch,
-            active_radius=membrane.undeformed_active_radius)
+            active_radius=membrane.undeformed_active_radius,
+            stretch_error=np.array([p.stretch_error for p in points]),
+            voltage_error=np.array([p.voltage_error for p in points]))
 
     def plot(self, ax: Any = None) -> Any:
         """Voltage-stretch curve against the single-active model (Fig. 5.16 style).
