@@ -34,10 +34,10 @@ import casadi as ca
 import numpy as np
 from scipy.integrate import solve_bvp
 
+import membrane.hybrid.spectral as spectral
 from membrane._checks import finite_array, integer, real
 from membrane._fastcall import fast
 from membrane.hybrid.spectral import (
-    ORDERS,
     SpectralSolution,
     annulus_functions,
     chebyshev_grid,
@@ -111,13 +111,16 @@ def check_stretches(material: Any, lam1: Any, lam2: Any) -> None:
 class HybridAccuracyWarning(UserWarning):
     """The error estimate of a hybrid solution exceeds the collocation tolerance.
 
+    ``HybridMembrane.branch`` and ``.profile`` (with ``method="spectral"``) issue
+    it; the estimates are on the results (``stretch_error``, ``voltage_error``).
+
     Examples
     --------
-    >>> import warnings, membrane as m
-    >>> from membrane.hybrid import spectral
+    >>> import membrane as m
+    >>> import membrane.hybrid.spectral as spectral
     >>> a = m.Annulus(m.Gent(Jm=138.8), 4.8)
     >>> sol = a.solve_spectral(3.5, 2.0, orders=(8,))  # far too few nodes
-    >>> bool(sol.error > spectral.COLLOCATION_TOL)
+    >>> bool(sol.error > spectral.COLLOCATION_TOL)  # a branch would warn here
     True
     """
 
@@ -222,7 +225,7 @@ class Annulus:
             near = known[min(known, key=lambda lam: abs(lam - lam_a))]
             guess = (near.y + near.t * (lam_a - near.lam_a), near.grid.n)
         elif q0 is not None:
-            grid = chebyshev_grid(self.length, (orders or ORDERS)[0])
+            grid = chebyshev_grid(self.length, (orders or spectral.ORDERS)[0])
             s, L = grid.s, self.length  # noqa: N806
             curve = (prestretch - lam_a - (q0 - lam_a) * L) / L**2
             guess = (lam_a + (q0 - lam_a) * s + curve * s**2, grid.n)

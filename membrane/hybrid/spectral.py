@@ -18,9 +18,10 @@ Error estimate: the solution is analytic on the annulus, so its Chebyshev
 coefficients decay geometrically and the error of the collocation solution is
 of the size of the last coefficients.  The estimate is the largest of the last
 three coefficients of ``lam_r`` (whose value at ``s = 0`` is the unknown of the
-branch) plus the rounding floor ``n^2 eps max|lam_r|`` of the differentiation
-matrix.  The node counts :data:`ORDERS` are tried in turn until the estimate
-meets :data:`COLLOCATION_TOL`.
+branch) plus the rounding floor ``20 n^2 eps max|lam_r|`` of the differentiation
+matrices (measured: the solutions for n = 20 ... 80 scatter by 3e-12 to 1.5e-11
+in ``lam_r(0)`` once the truncation error is below that).  The node counts
+:data:`ORDERS` are tried in turn until the estimate meets :data:`COLLOCATION_TOL`.
 
 Why this and not a compiled fixed-step integrator: a 6th-order explicit RK
 shooting step with its variational equations costs about 3500 casadi
@@ -53,6 +54,8 @@ CLUSTER = 1.5
 #: Newton stops when the largest nodal update is below this (the update is then applied).
 NEWTON_TOL = 1e-10
 _MAX_NEWTON = 40
+#: Factor of the rounding floor ``n^2 eps max|lam_r|`` of the error estimate.
+_FLOOR = 20.0
 
 
 @dataclass(frozen=True)
@@ -379,7 +382,7 @@ def collocate(material: Any, length: float, lam_a: float, prestretch: float,
         total += its
         lam_r = grid.ip @ y
         error = float(np.max(np.abs(grid.tail @ lam_r))
-                      + grid.n**2 * np.finfo(float).eps * np.max(np.abs(lam_r)))
+                      + _FLOOR * grid.n**2 * np.finfo(float).eps * np.max(np.abs(lam_r)))
         best = SpectralSolution(lam_a=lam_a, prestretch=prestretch, q=float(lam_r[0]),
                                 dq=float((grid.ip @ t)[0]), y=y, t=t, grid=grid, error=error,
                                 iterations=total)
