@@ -1,55 +1,170 @@
-"""Benchmark: hybrid actuator, membrane BVP against the felupe model (issue 4).
+"""Benchmark: hybrid actuator, spectral collocation against CVODES shooting and felupe.
 
-Prints, measured side by side in one run: the time per branch point and per
-voltage query of the membrane BVP (shooting in ln R with CVODES), and the time
-per voltage point and per voltage query (a sweep from 0 V with step control)
-of the felupe axisymmetric solid, with their ratios.
+Prints, measured side by side in one run:
+
+1. the membrane BVP with its two annulus solvers, ``method="spectral"`` (Chebyshev
+   collocation, the default) and ``method="shooting"`` (CVODES at 1e-12, the solver of
+   main before issue 14): CPU (``time.process_time``) and wall time per 55-point
+   branch (cold: a new membrane, the casadi Functions already built once in the
+   process; and the first branch of the process), per branch point and per voltage
+   query, with their ratios and the largest difference of the results;
+2. why collocation: one Newton evaluation of the collocation residual against one
+   shooting evaluation with a compiled fixed-step RK6 (casadi SX ``mapaccum``, with
+   the variational equations) at the step count that gives the same accuracy;
+3. the felupe axisymmetric solid per voltage point and per query (``--no-fe`` skips it).
 """
 
 from __future__ import annotations
 
+import math
+import sys
 import time
 
+import casadi as ca
 import numpy as np
 
 import membrane as m
-from membrane.hybrid.fe import fe_voltage_sweep
+from membrane._fastcall import fast
+from membrane.hybrid.spectral import _evaluate, annulus_functions, chebyshev_grid, collocate
 
 GENT = m.Gent(Jm=138.8)
+RATIO = 60.96 / 12.7
 
 
-def _best(fun, repeat=3):
-    times = []
+def _timed(fun, repeat=3):
+    """Best (CPU, wall) seconds of ``repeat`` runs and the last result."""
+    best_cpu = best_wall = math.inf
     for _ in range(repeat):
-        t = time.perf_counter()
+        c, w = time.process_time(), time.perf_counter()
         out = fun()
-        times.append(time.perf_counter() - t)
-    return min(times), out
+        best_cpu = min(best_cpu, time.process_time() - c)
+        best_wall = min(best_wall, time.perf_counter() - w)
+    return best_cpu, best_wall, out
 
 
-def main() -> None:
-    print(f"{'pre':>4} {'quantity':<34} {'BVP (ms)':>10} {'felupe (ms)':>12} {'felupe/BVP':>11}")
+def _fresh_branch(pre, method):
+    m.HybridMembrane.branch.cache_clear()  # equal membranes share the cached branch
+    return m.HybridMembrane(GENT, pre, method=method).branch()
+
+
+def solvers() -> None:
+    print("1. annulus solvers: spectral (new default) vs CVODES shooting (main), ms")
+    print(f"{'pre':>4} {'quantity':<30} {'CPU spec':>9} {'CPU shoot':>10} {'ratio':>6} "
+          f"{'wall spec':>10} {'wall shoot':>11} {'ratio':>6}")
+    for pre, volts in ((2.0, np.linspace(300.0, 6.4e3, 12)), (1.2, np.linspace(500, 12e3, 12))):
+        rows, res = {}, {}
+        for method in ("spectral", "shooting"):
+            first = _timed(lambda p=pre, k=method: _fresh_branch(p, k), repeat=1)
+            cpu, wall, b = _timed(lambda p=pre, k=method: _fresh_branch(p, k))
+            h = m.HybridMembrane(GENT, pre, method=method)
+            h.branch()
+            q_cpu, q_wall, st = _timed(lambda h=h, vs=volts: [h.active_stretch(voltage=v)
+                                                             for v in vs])
+            n = b.stretch.size
+            rows[method] = {"branch, first in process": first[:2], f"branch ({n} points)":
+                            (cpu, wall), "per branch point": (cpu / n, wall / n),
+                            "per voltage query": (q_cpu / volts.size, q_wall / volts.size)}
+            res[method] = (b, np.array(st))
+        for key in rows["spectral"]:
+            (cs, ws), (cc, wc) = rows["spectral"][key], rows["shooting"][key]
+            print(f"{pre:4.1f} {key:<30} {cs * 1e3:9.2f} {cc * 1e3:10.2f} {cc / cs:6.1f} "
+                  f"{ws * 1e3:10.2f} {wc * 1e3:11.2f} {wc / ws:6.1f}")
+        (bs, ss), (bc, sc) = res["spectral"], res["shooting"]
+        print(f"{pre:4.1f} max |spectral - shooting|: voltage "
+              f"{np.max(np.abs(bs.voltage - bc.voltage)):.2e} V, stretch "
+              f"{np.max(np.abs(bs.lam_r - bc.lam_r)):.2e}, queried stretch "
+              f"{np.max(np.abs(ss - sc)):.2e}; largest estimate {bs.stretch_error.max():.1e}")
+
+
+_RK6_A = [[], [1 / 3], [0, 2 / 3], [1 / 12, 1 / 3, -1 / 12], [-1 / 16, 9 / 8, -3 / 16, -3 / 8],
+          [0, 9 / 8, -3 / 8, -3 / 4, 1 / 2], [9 / 44, -9 / 11, 63 / 44, 18 / 11, 0, -16 / 11]]
+_RK6_B = [11 / 120, 0, 27 / 40, 27 / 40, -4 / 15, -4 / 15, 11 / 120]  # Butcher's 7-stage RK6
+
+
+def _rk6_shooting(steps: int) -> ca.Function:
+    """Fixed-step RK6 over the annulus: y(0) -> (y(L), dy(L)/dy(0)), as a casadi mapaccum."""
+    lr, lt = ca.SX.sym("lr"), ca.SX.sym("lt")
+    w = GENT.energy(lr, lt)
+    w1, w2 = ca.gradient(w, lr), ca.gradient(w, lt)
+    w11, w12 = ca.gradient(w1, lr), ca.gradient(w1, lt)
+    y = ca.vertcat(lt, lr)
+    f = ca.Function("f", [y], [ca.vertcat(lr - lt, (w2 - w1 - w12 * (lr - lt)) / w11)])
+    h = math.log(RATIO) / steps
+    y0, sens = ca.SX.sym("y", 2), ca.SX.sym("Y", 2, 2)
+    k = []
+    for row in _RK6_A:
+        k.append(f(y0 + h * sum((a * k[j] for j, a in enumerate(row) if a), ca.SX.zeros(2))))
+    y1 = y0 + h * sum(b * kk for b, kk in zip(_RK6_B, k, strict=True) if b)
+    step = ca.Function("step", [ca.vertcat(y0, ca.vec(sens))],
+                       [ca.vertcat(y1, ca.vec(ca.mtimes(ca.jacobian(y1, y0), sens)))])
+    x0 = ca.MX.sym("x0", 2)
+    out = step.mapaccum(steps)(ca.vertcat(x0, ca.DM([1.0, 0.0, 0.0, 1.0])))[:, -1]
+    return ca.Function("rk6", [x0], [out[:2], ca.reshape(out[2:], 2, 2)])
+
+
+def why_collocation() -> None:
+    print("\n2. one Newton evaluation at the fold region (lam_a = 3.14, pre 2), us per call")
+    length = math.log(RATIO)
+    ref = collocate(GENT, length, 3.14, 2.0, orders=(64,))
+    start = np.array([3.14, ref.q])
+    end_ref = fast(m.Annulus(GENT, RATIO)._fun["end"])(start)[0].ravel()
+    for steps in (30, 60):
+        f = fast(_rk6_shooting(steps))
+        f(start)
+        cpu, _, out = _timed(lambda f=f: [f(start) for _ in range(50)])
+        err = abs(out[-1][0].ravel()[0] - end_ref[0])
+        print(f"   RK6 shooting, {steps:3d} steps + variational eqs: {cpu / 50 * 1e6:8.1f} us, "
+              f"|lam_t(L) - CVODES| {err:.1e}")
+    cpu, _, _ = _timed(lambda: [fast(m.Annulus(GENT, RATIO)._fun["end"])(start)
+                                for _ in range(10)])
+    print(f"   CVODES shooting at 1e-12 (main):             {cpu / 10 * 1e6:8.1f} us")
+    annulus_functions(GENT)
+    for n in (24, 32):
+        grid = chebyshev_grid(length, n)
+        y = collocate(GENT, length, 3.14, 2.0, orders=(n,)).y
+
+        def newton_step(grid=grid, y=y):
+            res, jac = _evaluate(GENT, grid, y, 3.14, 2.0)
+            return np.linalg.solve(jac, np.column_stack([-res, np.eye(grid.n + 1)[0]]))
+
+        cpu, _, _ = _timed(lambda f=newton_step: [f() for _ in range(50)])
+        err = abs(collocate(GENT, length, 3.14, 2.0, orders=(n,)).q - ref.q)
+        print(f"   collocation, n = {n} (residual, Jacobian, solve): {cpu / 50 * 1e6:8.1f} us, "
+              f"|lam_r(0) - n=64| {err:.1e}")
+
+
+def felupe() -> None:
+    from membrane.hybrid.fe import fe_voltage_sweep
+
+    print(f"\n3. {'pre':>4} {'quantity':<34} {'BVP (ms)':>10} {'felupe (ms)':>12} "
+          f"{'felupe/BVP':>11}")
     for pre, volts in ((1.2, np.linspace(0, 11.5e3, 12)), (2.0, np.linspace(0, 6e3, 13))):
-        m.HybridMembrane.branch.cache_clear()  # equal membranes share the cached branch
-        t_branch, b = _best(lambda pre=pre: m.HybridMembrane(GENT, pre).branch(), repeat=1)
+        _, t_branch, b = _timed(lambda pre=pre: _fresh_branch(pre, "spectral"), repeat=1)
         n = b.stretch.size
         h = m.HybridMembrane(GENT, pre)
         h.branch()
         queries = volts[1:]
-        t_query, _ = _best(lambda h=h, q=queries: [h.active_stretch(voltage=v) for v in q])
-        t_sweep, fe = _best(lambda pre=pre, v=volts: fe_voltage_sweep(GENT, v, prestretch=pre),
-                            repeat=1)
-        t_fe_q, _ = _best(lambda pre=pre, v=volts[-1]: fe_voltage_sweep(GENT, [0.0, v],
-                                                                       prestretch=pre), repeat=1)
+        _, t_query, _ = _timed(lambda h=h, q=queries: [h.active_stretch(voltage=v) for v in q])
+        _, t_sweep, fe = _timed(lambda pre=pre, v=volts: fe_voltage_sweep(GENT, v, prestretch=pre),
+                                repeat=1)
+        _, t_fe_q, _ = _timed(lambda pre=pre, v=volts[-1]: fe_voltage_sweep(
+            GENT, [0.0, v], prestretch=pre), repeat=1)
         per_pt, per_q = t_branch / n * 1e3, t_query / queries.size * 1e3
         fe_pt = t_sweep / volts.size * 1e3
-        print(f"{pre:4.1f} {'per branch point (BVP) / FE point':<34} {per_pt:10.2f} {fe_pt:12.1f} "
-              f"{fe_pt / per_pt:11.1f}")
-        print(f"{pre:4.1f} {'per voltage query':<34} {per_q:10.2f} {t_fe_q * 1e3:12.1f} "
+        print(f"   {pre:4.1f} {'per branch point (BVP) / FE point':<34} {per_pt:10.2f} "
+              f"{fe_pt:12.1f} {fe_pt / per_pt:11.1f}")
+        print(f"   {pre:4.1f} {'per voltage query':<34} {per_q:10.2f} {t_fe_q * 1e3:12.1f} "
               f"{t_fe_q * 1e3 / per_q:11.1f}")
         err = np.max(np.abs(fe.active_stretch - [h.active_stretch(voltage=v) for v in volts]))
-        print(f"{pre:4.1f} {'(whole BVP branch, points)':<34} {t_branch * 1e3:10.1f} {n:12d}   "
-              f"max |FE - BVP| stretch {err:.4f}")
+        print(f"   {pre:4.1f} {'(whole BVP branch, points)':<34} {t_branch * 1e3:10.1f} "
+              f"{n:12d}   max |FE - BVP| stretch {err:.4f}")
+
+
+def main() -> None:
+    solvers()
+    why_collocation()
+    if "--no-fe" not in sys.argv[1:]:
+        felupe()
 
 
 if __name__ == "__main__":

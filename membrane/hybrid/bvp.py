@@ -99,6 +99,14 @@ def check_stretches(material: Any, lam1: Any, lam2: Any) -> None:
     """
     if type(material).check_stretch is Material.check_stretch:
         jm = material.lockup_invariant
+        if isinstance(lam1, float) and isinstance(lam2, float):
+            prod = lam1 * lam2
+            if lam1 > 0 and lam2 > 0 and prod > 0:
+                i1 = lam1 * lam1 + lam2 * lam2 + 1.0 / (prod * prod) if prod > 1e-150 else math.inf
+                if math.isfinite(i1) and i1 - 3 < jm:
+                    return
+            material.check_stretch(lam1, lam2)
+            return
         with np.errstate(all="ignore"):
             a, b = np.asarray(lam1, float), np.asarray(lam2, float)
             i1 = a * a + b * b + 1.0 / (a * b) ** 2

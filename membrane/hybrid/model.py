@@ -266,7 +266,7 @@ class HybridMembrane:
         an = self._annulus
         s = np.linspace(0.0, an.length, _PROFILE_POINTS)
         if self.method == "spectral":
-            lam_t, lam_r = self._spectral_solution(lam_a, q).profile(s)
+            lam_t, lam_r = self._spectral_solution(lam_a, q).uniform_profile(_PROFILE_POINTS)
         else:
             lam_t, lam_r = an.profile(lam_a, q, s)
         if not np.all(lam_r > 0):

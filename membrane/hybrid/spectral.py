@@ -39,6 +39,7 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
+from scipy.linalg.lapack import dgesv
 
 from membrane._fastcall import fast
 
@@ -158,6 +159,12 @@ def _interpolation(length: float, n_from: int, target: tuple[float, ...] | int) 
     return _barycentric(src, _x_of_s(np.asarray(target), length))
 
 
+@functools.lru_cache(maxsize=64)
+def _uniform_interpolation(length: float, n: int, points: int) -> np.ndarray:
+    """Matrix from the nodes of degree ``n`` to ``points`` equally spaced points in s."""
+    return _interpolation(length, n, tuple(np.linspace(0.0, length, points).tolist()))
+
+
 def _build(material: Any) -> dict[Any, ca.Function]:
     lr, lt = ca.SX.sym("lam_r"), ca.SX.sym("lam_t")
     w = material.energy(lr, lt)
@@ -269,21 +276,44 @@ class SpectralSolution:
         mat = _interpolation(length, self.grid.n, tuple(float(v) for v in s))
         return np.vstack([mat @ self.y, mat @ (self.grid.ip @ self.y)])
 
+    def uniform_profile(self, points: int) -> np.ndarray:
+        """:meth:`profile` at ``points`` equally spaced ``s`` from 0 to L (cached matrices).
+
+        Parameters
+        ----------
+        points : int
+            Number of points (>= 2).
+
+        Returns
+        -------
+        ndarray
+            Shape (2, points).
+
+        Examples
+        --------
+        >>> import numpy as np, membrane as m
+        >>> from membrane.hybrid.spectral import collocate
+        >>> sol = collocate(m.Gent(Jm=138.8), np.log(4.8), 2.5, 2.0)
+        >>> s = np.linspace(0.0, np.log(4.8), 5)
+        >>> bool(np.allclose(sol.uniform_profile(5), sol.profile(s), rtol=0, atol=1e-14))
+        True
+        """
+        mat = _uniform_interpolation(float(self.grid.s[-1]), self.grid.n, points)
+        return np.vstack([mat @ self.y, mat @ (self.grid.ip @ self.y)])
+
 
 def _evaluate(material: Any, grid: ChebyshevGrid, y: np.ndarray, lam_a: float,
               prestretch: float) -> tuple[np.ndarray, np.ndarray] | None:
     """Residual and Jacobian at the nodal values ``y``, or None where ``g`` is not finite."""
     lam_r = grid.ip @ y
-    if not np.all(lam_r > 0):
+    if not lam_r.min() > 0:
         return None
-    nodes = grid.n + 1
-    out = fast(_rhs_map(material, nodes))(lam_r, y)[0]
-    if not np.all(np.isfinite(out)):
+    out = fast(_rhs_map(material, grid.n + 1))(lam_r, y)[0]
+    if not math.isfinite(out.sum()):
         return None
-    g, g_r, g_t = out[0], out[1], out[2]
-    res = grid.dd @ y - g
-    jac = grid.dd - g_r[:, None] * grid.ip
-    jac[np.diag_indices(nodes)] -= g_t
+    res = grid.dd @ y - out[0]
+    jac = grid.dd - out[1][:, None] * grid.ip
+    jac.flat[:: grid.n + 2] -= out[2]  # the diagonal
     res[0], res[-1] = y[0] - lam_a, y[-1] - prestretch
     jac[0] = 0.0
     jac[-1] = 0.0
@@ -294,22 +324,20 @@ def _evaluate(material: Any, grid: ChebyshevGrid, y: np.ndarray, lam_a: float,
 def _newton(material: Any, grid: ChebyshevGrid, y: np.ndarray, lam_a: float,
             prestretch: float) -> tuple[np.ndarray, np.ndarray, int] | None:
     """Damped Newton from ``y``; returns ``(y, dy/dlam_a, iterations)`` or None."""
-    e0 = np.zeros(grid.n + 1)
-    e0[0] = 1.0
+    rhs = np.zeros((grid.n + 1, 2), order="F")
     cur = _evaluate(material, grid, y, lam_a, prestretch)
     if cur is None:
         return None
     for it in range(1, _MAX_NEWTON + 1):
         res, jac = cur
-        try:
-            sol = np.linalg.solve(jac, np.column_stack([-res, e0]))
-        except np.linalg.LinAlgError:
+        rhs[:, 0] = -res
+        rhs[:, 1] = 0.0
+        rhs[0, 1] = 1.0  # d(residual)/d(lam_a) = -e_0
+        _, _, sol, info = dgesv(jac, rhs, overwrite_a=True)
+        if info != 0 or not math.isfinite(sol.sum()):
             return None
         dy, tangent = sol[:, 0], sol[:, 1]
-        if not np.all(np.isfinite(sol)):
-            return None
-        size = float(np.max(np.abs(dy)))
-        if size <= NEWTON_TOL:
+        if np.abs(dy).max() <= NEWTON_TOL:
             return y + dy, tangent, it
         for _ in range(30):  # halve a step that leaves the admissible set
             trial = _evaluate(material, grid, y + dy, lam_a, prestretch)

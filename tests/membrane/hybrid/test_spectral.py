@@ -138,9 +138,9 @@ def test_functions_are_shared_per_material():
 
 
 @pytest.mark.parametrize("mat", [GENT, m.NeoHookean(), m.MooneyRivlin(xi1=0.4, xi2=0.1)])
-@pytest.mark.parametrize("lam1, lam2", [(2.0, 3.0), (8.4, 8.4), (9.0, 1.0), (-1.0, 2.0),
-                                        (math.nan, 2.0), (1e200, 1.0), (np.array([1.5, 9.0]),
-                                                                        np.array([1.5, 9.0]))])
+@pytest.mark.parametrize("lam1, lam2", [
+    (2.0, 3.0), (8.4, 8.4), (9.0, 1.0), (-1.0, 2.0), (math.nan, 2.0), (1e200, 1.0),
+    (1e-200, 1.0), (np.array([1.5, 9.0]), np.array([1.5, 9.0]))])
 def test_fast_stretch_check_agrees_with_the_full_check(mat, lam1, lam2):
     try:
         mat.check_stretch(lam1, lam2)
