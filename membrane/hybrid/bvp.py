@@ -26,6 +26,7 @@ and ``scipy.integrate.solve_bvp`` collocation (:meth:`Annulus.solve_collocation`
 
 from __future__ import annotations
 
+import bisect
 import functools
 import math
 from typing import Any
@@ -116,6 +117,28 @@ def check_stretches(material: Any, lam1: Any, lam2: Any) -> None:
     material.check_stretch(lam1, lam2)
 
 
+def _predict(known: dict[float, SpectralSolution], keys: list[float],
+             lam_a: float) -> tuple[np.ndarray, int]:
+    """Start of Newton at ``lam_a`` from the solutions ``known`` (``keys``: sorted stretches).
+
+    The cubic Hermite through the two nearest solutions (values and tangents), when
+    they share their nodes and ``lam_a`` lies within their spacing of them; else the
+    tangent line of the nearest.
+    """
+    i = bisect.bisect_left(keys, lam_a)
+    ranked = sorted(keys[max(i - 2, 0):i + 2], key=lambda lam: abs(lam - lam_a))[:2]
+    a = known[ranked[0]]
+    if len(ranked) == 2:
+        b = known[ranked[1]]
+        h = b.lam_a - a.lam_a
+        if a.grid.n == b.grid.n and abs(lam_a - a.lam_a) <= 1.5 * abs(h):
+            u = (lam_a - a.lam_a) / h
+            h00, h10 = (1 + 2 * u) * (1 - u) ** 2, u * (1 - u) ** 2
+            h01, h11 = u * u * (3 - 2 * u), u * u * (u - 1)
+            return h00 * a.y + h10 * h * a.t + h01 * b.y + h11 * h * b.t, a.grid.n
+    return a.y + a.t * (lam_a - a.lam_a), a.grid.n
+
+
 class HybridAccuracyWarning(UserWarning):
     """The error estimate of a hybrid solution exceeds the collocation tolerance.
 
@@ -168,6 +191,11 @@ class Annulus:
     @functools.cached_property
     def _solutions(self) -> dict[float, dict[float, SpectralSolution]]:
         """Spectral solutions by prestretch and active stretch: warm starts and profiles."""
+        return {}
+
+    @functools.cached_property
+    def _solution_keys(self) -> dict[float, list[float]]:
+        """The active stretches of :attr:`_solutions`, sorted, per prestretch."""
         return {}
 
     def solve_spectral(self, lam_a: float, prestretch: float, q0: float | None = None,
@@ -225,13 +253,13 @@ class Annulus:
         check_stretches(self.material, lam_a, lam_a)
         check_stretches(self.material, prestretch, prestretch)
         known = self._solutions.setdefault(prestretch, {})
+        keys = self._solution_keys.setdefault(prestretch, [])
         sol = known.get(lam_a)
         if sol is not None and (orders is None or sol.grid.n in orders):
             return sol
         guess = None
         if known:
-            near = known[min(known, key=lambda lam: abs(lam - lam_a))]
-            guess = (near.y + near.t * (lam_a - near.lam_a), near.grid.n)
+            guess = _predict(known, keys, lam_a)
         elif q0 is not None:
             grid = chebyshev_grid(self.length, (orders or spectral.ORDERS)[0])
             s, L = grid.s, self.length  # noqa: N806
@@ -249,8 +277,10 @@ class Annulus:
                                  f"{exc}") from None
         if len(known) > 4096:
             known.clear()
+            keys.clear()
         if orders is None:
             known[lam_a] = sol
+            bisect.insort(keys, lam_a)
         return sol
 
     def __setstate__(self, state: dict[str, Any]) -> None:

@@ -25,9 +25,10 @@ in ``lam_r(0)`` once the truncation error is below that).  The node counts
 
 Why this and not a compiled fixed-step integrator: a 6th-order explicit RK
 shooting step with its variational equations costs about 3500 casadi
-instructions, and 30-60 steps are needed for 1e-11 near the fold; 33 Chebyshev
-nodes need 33 x 249 instructions per Newton step for the same accuracy (see
-``benchmarks/bench_hybrid.py``).
+instructions, and 30-60 steps are needed for 1e-10 to 1e-11 near the fold; 21 to
+29 Chebyshev nodes need 249 instructions each per Newton step for the same
+accuracy, and Newton from a cubic Hermite predictor needs about 2.3 steps per
+branch point (see ``benchmarks/bench_hybrid.py``).
 """
 
 from __future__ import annotations
@@ -47,7 +48,7 @@ __all__ = ["COLLOCATION_TOL", "ORDERS", "SpectralSolution", "annulus_functions",
            "collocate"]
 
 #: Node counts ``n`` tried in turn until the error estimate meets the tolerance.
-ORDERS = (24, 32, 48, 64)
+ORDERS = (20, 28, 40, 56)
 #: Target of the estimated error of the stretches (``lam_r(R1+)``, the profiles).
 COLLOCATION_TOL = 1e-10
 #: Clustering of the nodes towards the interface (0: plain Chebyshev points in s).
