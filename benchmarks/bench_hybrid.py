@@ -11,12 +11,18 @@ Prints, measured side by side in one run:
 2. why collocation: one Newton evaluation of the collocation residual against one
    shooting evaluation with a compiled fixed-step RK6 (casadi SX ``mapaccum``, with
    the variational equations) at the step count that gives the same accuracy;
-3. the felupe axisymmetric solid per voltage point and per query (``--no-fe`` skips it).
+3. with ``--main DIR``: the same branch and queries timed with the code of another
+   checkout (e.g. ``/work/main``, before issue 14) in a subprocess, alternated with this
+   checkout's, so that both see the same machine load;
+4. the felupe axisymmetric solid per voltage point and per query (``--no-fe`` skips it).
 """
 
 from __future__ import annotations
 
+import json
 import math
+import os
+import subprocess
 import sys
 import time
 
@@ -56,10 +62,14 @@ def solvers() -> None:
         for method in ("spectral", "shooting"):
             first = _timed(lambda p=pre, k=method: _fresh_branch(p, k), repeat=1)
             cpu, wall, b = _timed(lambda p=pre, k=method: _fresh_branch(p, k))
-            h = m.HybridMembrane(GENT, pre, method=method)
-            h.branch()
-            q_cpu, q_wall, st = _timed(lambda h=h, vs=volts: [h.active_stretch(voltage=v)
-                                                             for v in vs])
+            q_cpu = q_wall = math.inf
+            for _ in range(3):  # a new membrane each time: no solutions cached from before
+                m.HybridMembrane.branch.cache_clear()
+                h = m.HybridMembrane(GENT, pre, method=method)
+                h.branch()
+                c, w, st = _timed(lambda h=h, vs=volts: [h.active_stretch(voltage=v)
+                                                        for v in vs], repeat=1)
+                q_cpu, q_wall = min(q_cpu, c), min(q_wall, w)
             n = b.stretch.size
             rows[method] = {"branch, first in process": first[:2], f"branch ({n} points)":
                             (cpu, wall), "per branch point": (cpu / n, wall / n),
@@ -133,10 +143,61 @@ def why_collocation() -> None:
               f"|lam_r(0) - n=64| {err:.1e}")
 
 
+_SNIPPET = """
+import json, time, numpy as np, membrane as m
+G = m.Gent(Jm=138.8)
+out = {}
+for pre, volts in ((2.0, np.linspace(300.0, 6.4e3, 12)), (1.2, np.linspace(500, 12e3, 12))):
+    best = [1e9, 1e9, 0]
+    for _ in range(3):
+        m.HybridMembrane.branch.cache_clear()
+        c, w = time.process_time(), time.perf_counter()
+        b = m.HybridMembrane(G, pre).branch()
+        best = [min(best[0], time.process_time() - c), min(best[1], time.perf_counter() - w),
+                int(b.stretch.size)]
+    h = m.HybridMembrane(G, pre)
+    h.branch()
+    c, w = time.process_time(), time.perf_counter()
+    for v in volts:
+        h.active_stretch(voltage=v)
+    out[str(pre)] = best + [(time.process_time() - c) / volts.size,
+                            (time.perf_counter() - w) / volts.size]
+print(json.dumps(out))
+"""
+
+
+def _run_checkout(path: str) -> dict:
+    env = {**os.environ, "PYTHONPATH": path}
+    done = subprocess.run([sys.executable, "-c", _SNIPPET], env=env, capture_output=True,
+                          text=True, check=True, cwd=path)
+    return json.loads(done.stdout.splitlines()[-1])
+
+
+def against_checkout(path: str) -> None:
+    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    print(f"\n3. default HybridMembrane: this checkout vs {path} (subprocesses, alternated), ms")
+    runs = {"this": [], "other": []}
+    for _ in range(2):
+        runs["other"].append(_run_checkout(path))
+        runs["this"].append(_run_checkout(here))
+    print(f"{'pre':>4} {'quantity':<22} {'CPU this':>9} {'CPU other':>10} {'ratio':>6} "
+          f"{'wall this':>10} {'wall other':>11} {'ratio':>6}")
+    for pre in ("2.0", "1.2"):
+        t = np.min([r[pre] for r in runs["this"]], axis=0)
+        o = np.min([r[pre] for r in runs["other"]], axis=0)
+        n = int(t[2])
+        for name, (ct, wt, co, wo) in ((f"branch ({n} points)", (t[0], t[1], o[0], o[1])),
+                                       ("per branch point", (t[0] / n, t[1] / n, o[0] / n,
+                                                             o[1] / n)),
+                                       ("per voltage query", (t[3], t[4], o[3], o[4]))):
+            print(f"{pre:>4} {name:<22} {ct * 1e3:9.2f} {co * 1e3:10.2f} {co / ct:6.1f} "
+                  f"{wt * 1e3:10.2f} {wo * 1e3:11.2f} {wo / wt:6.1f}")
+
+
 def felupe() -> None:
     from membrane.hybrid.fe import fe_voltage_sweep
 
-    print(f"\n3. {'pre':>4} {'quantity':<34} {'BVP (ms)':>10} {'felupe (ms)':>12} "
+    print(f"\n4. {'pre':>4} {'quantity':<34} {'BVP (ms)':>10} {'felupe (ms)':>12} "
           f"{'felupe/BVP':>11}")
     for pre, volts in ((1.2, np.linspace(0, 11.5e3, 12)), (2.0, np.linspace(0, 6e3, 13))):
         _, t_branch, b = _timed(lambda pre=pre: _fresh_branch(pre, "spectral"), repeat=1)
@@ -161,9 +222,12 @@ def felupe() -> None:
 
 
 def main() -> None:
+    args = sys.argv[1:]
     solvers()
     why_collocation()
-    if "--no-fe" not in sys.argv[1:]:
+    if "--main" in args:
+        against_checkout(args[args.index("--main") + 1])
+    if "--no-fe" not in args:
         felupe()
 
 
