@@ -30,6 +30,7 @@ import casadi as ca
 import numpy as np
 
 import membrane as m
+import membrane.hybrid.model as _model
 from membrane._fastcall import fast
 from membrane.hybrid.spectral import _evaluate, annulus_functions, chebyshev_grid, collocate
 
@@ -48,8 +49,14 @@ def _timed(fun, repeat=3):
     return best_cpu, best_wall, out
 
 
+def _forget():
+    """Clear the caches that equal membranes share: branches, and annuli with their states."""
+    m.HybridMembrane.branch.cache_clear()
+    _model._shared_annulus.cache_clear()
+
+
 def _fresh_branch(pre, method):
-    m.HybridMembrane.branch.cache_clear()  # equal membranes share the cached branch
+    _forget()
     return m.HybridMembrane(GENT, pre, method=method).branch()
 
 
@@ -64,7 +71,7 @@ def solvers() -> None:
             cpu, wall, b = _timed(lambda p=pre, k=method: _fresh_branch(p, k))
             q_cpu = q_wall = math.inf
             for _ in range(3):  # a new membrane each time: no solutions cached from before
-                m.HybridMembrane.branch.cache_clear()
+                _forget()
                 h = m.HybridMembrane(GENT, pre, method=method)
                 h.branch()
                 c, w, st = _timed(lambda h=h, vs=volts: [h.active_stretch(voltage=v)
@@ -144,13 +151,16 @@ def why_collocation() -> None:
 
 
 _SNIPPET = """
-import json, time, numpy as np, membrane as m
+import json, time, numpy as np, membrane as m, membrane.hybrid.model as model
 G = m.Gent(Jm=138.8)
+shared = getattr(model, "_shared_annulus", None)  # not in checkouts before issue 14
 out = {}
 for pre, volts in ((2.0, np.linspace(300.0, 6.4e3, 12)), (1.2, np.linspace(500, 12e3, 12))):
     best = [1e9, 1e9, 0]
     for _ in range(3):
         m.HybridMembrane.branch.cache_clear()
+        if shared is not None:
+            shared.cache_clear()
         c, w = time.process_time(), time.perf_counter()
         b = m.HybridMembrane(G, pre).branch()
         best = [min(best[0], time.process_time() - c), min(best[1], time.perf_counter() - w),

@@ -49,6 +49,11 @@ _PROFILE_POINTS = 121
 METHODS = ("spectral", "shooting")
 
 
+@functools.lru_cache(maxsize=32)
+def _shared_annulus(cls: type, material: Any, ratio: float) -> Annulus:
+    return Annulus(material, ratio)
+
+
 def _positive(name: str, value: Any) -> float:
     value = real("HybridMembrane", name, value)
     if not value > 0:
@@ -190,7 +195,11 @@ class HybridMembrane:
 
     @functools.cached_property
     def _annulus(self) -> Annulus:
-        return Annulus(self.material, self.ring_radius / self.active_radius)
+        ratio = self.ring_radius / self.active_radius
+        try:  # equal membranes share the annulus: its Functions and solved states
+            return _shared_annulus(type(self.material), self.material, ratio)
+        except TypeError:  # an unhashable user material
+            return Annulus(self.material, ratio)
 
     # --------------------------------------------------------- point solves
     def _solve(self, lam_a: float, q0: float) -> tuple[float, float, float, float]:

@@ -124,7 +124,7 @@ def test_other_material_agrees_with_shooting():
 
 def test_warning_when_the_estimate_exceeds_the_tolerance(monkeypatch):
     monkeypatch.setattr(spectral, "ORDERS", (10,))
-    h = m.HybridMembrane(GENT, 2.0, thickness=1.1e-3)  # not equal to a cached one
+    h = m.HybridMembrane(GENT, 2.0, ring_radius=61e-3)  # an annulus not solved before
     with pytest.warns(m.HybridAccuracyWarning, match="exceeds the collocation tolerance"):
         b = h.branch()
     assert b.stretch_error.max() > COLLOCATION_TOL
