@@ -503,12 +503,16 @@ class HybridMembrane:
         arr = self._profile_arrays(lam, q)
         err_q, err_phi2 = self._errors(lam, q, phi2)
         # the voltage fixes phi^2: its error moves the active stretch by err / (d phi^2/d lam)
-        err = max(err_q, err_phi2 / dphi2 if dphi2 > 0 else math.inf)
+        err_inv = err_phi2 / dphi2 if dphi2 > 0 else math.inf
+        err = max(err_q, err_inv)
         if self.method == "spectral" and err > COLLOCATION_TOL:
+            why = ("" if err_q >= err_inv else
+                   f"; near the fold the voltage fixes the stretch poorly (d phi^2/d lam = "
+                   f"{dphi2:.3g}), which amplifies the voltage error {err_phi2:.2g} in phi^2")
             warnings.warn(HybridAccuracyWarning(
                 f"HybridMembrane.profile: estimated stretch error {err:.2g} exceeds the "
-                f"collocation tolerance {COLLOCATION_TOL:.0e} at active stretch {lam:.6g}"),
-                stacklevel=3)
+                f"collocation tolerance {COLLOCATION_TOL:.0e} at active stretch {lam:.6g}"
+                f"{why}"), stacklevel=3)
         r1 = self.undeformed_active_radius
         r_act = np.linspace(0.0, r1, 25)[:-1]
         one = np.ones_like(r_act)

@@ -183,3 +183,14 @@ def test_branch_near_the_lockup_ends_where_the_reference_ends():
     r = m.HybridMembrane(mat, 2.0, method="shooting").branch()
     np.testing.assert_allclose(b.stretch, r.stretch, rtol=0, atol=STRETCH_TOL)
     np.testing.assert_allclose(b.lam_r, r.lam_r, rtol=0, atol=STRETCH_TOL)
+
+
+def test_query_next_to_the_fold_warns_about_the_amplification():
+    fast, ref = m.HybridMembrane(GENT, 2.0), m.HybridMembrane(GENT, 2.0, method="shooting")
+    b = fast.branch()
+    assert b.fold.stretch < b.wrinkling.stretch  # pre-stretch 2: the branch ends at the fold
+    v = b.fold.voltage * (1 - 1e-6)
+    with pytest.warns(m.HybridAccuracyWarning, match="near the fold the voltage fixes"):
+        p = fast.profile(voltage=v)
+    assert p.stretch_error > COLLOCATION_TOL
+    assert p.stretch == pytest.approx(ref.active_stretch(voltage=v), abs=10 * p.stretch_error)
