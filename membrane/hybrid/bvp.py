@@ -29,6 +29,7 @@ from __future__ import annotations
 import bisect
 import functools
 import math
+import threading
 from typing import Any
 
 import casadi as ca
@@ -198,6 +199,11 @@ class Annulus:
         """The active stretches of :attr:`_solutions`, sorted, per prestretch."""
         return {}
 
+    @functools.cached_property
+    def _lock(self) -> threading.Lock:
+        """Guards :attr:`_solutions` (membranes in several threads may share the annulus)."""
+        return threading.Lock()
+
     def solve_spectral(self, lam_a: float, prestretch: float, q0: float | None = None,
                        orders: tuple[int, ...] | None = None) -> SpectralSolution:
         """Solve the annulus by Chebyshev collocation (Newton, exact Jacobian, error estimate).
@@ -252,20 +258,22 @@ class Annulus:
                                  f"ints >= 4, got {orders!r}")
         check_stretches(self.material, lam_a, lam_a)
         check_stretches(self.material, prestretch, prestretch)
-        known = self._solutions.setdefault(prestretch, {})
-        keys = self._solution_keys.setdefault(prestretch, [])
-        sol = known.get(lam_a)
-        if sol is not None and (orders is None or sol.grid.n in orders):
-            return sol
-        guess = None
-        if known:
-            guess = _predict(known, keys, lam_a)
-        elif q0 is not None:
+        with self._lock:
+            known = self._solutions.setdefault(prestretch, {})
+            keys = self._solution_keys.setdefault(prestretch, [])
+            sol = known.get(lam_a)
+            if sol is not None and (orders is None or sol.grid.n in orders):
+                return sol
+            warm = _predict(known, keys, lam_a) if known else None
+        cold = None
+        if q0 is not None:
             grid = chebyshev_grid(self.length, (orders or spectral.ORDERS)[0])
             s, L = grid.s, self.length  # noqa: N806
             curve = (prestretch - lam_a - (q0 - lam_a) * L) / L**2
-            guess = (lam_a + (q0 - lam_a) * s + curve * s**2, grid.n)
-        sol = collocate(self.material, self.length, lam_a, prestretch, guess, orders)
+            cold = (lam_a + (q0 - lam_a) * s + curve * s**2, grid.n)
+        sol = collocate(self.material, self.length, lam_a, prestretch, warm or cold, orders)
+        if sol is None and warm is not None:  # a poor predictor: start again from q0
+            sol = collocate(self.material, self.length, lam_a, prestretch, cold, orders)
         if sol is None:
             raise AnnulusFailure(f"annulus collocation found no admissible solution at "
                                  f"lam_a={lam_a!r}; the state is near the lock-up or lam_r -> 0")
@@ -275,12 +283,14 @@ class Annulus:
         except ValueError as exc:
             raise AnnulusFailure(f"annulus solution at lam_a={lam_a!r} is inadmissible: "
                                  f"{exc}") from None
-        if len(known) > 4096:
-            known.clear()
-            keys.clear()
         if orders is None:
-            known[lam_a] = sol
-            bisect.insort(keys, lam_a)
+            with self._lock:
+                if len(known) > 4096:
+                    known.clear()
+                    keys.clear()
+                if lam_a not in known:
+                    bisect.insort(keys, lam_a)
+                known[lam_a] = sol
         return sol
 
     def __setstate__(self, state: dict[str, Any]) -> None:

@@ -194,3 +194,19 @@ def test_query_next_to_the_fold_warns_about_the_amplification():
         p = fast.profile(voltage=v)
     assert p.stretch_error > COLLOCATION_TOL
     assert p.stretch == pytest.approx(ref.active_stretch(voltage=v), abs=10 * p.stretch_error)
+
+
+def test_threads_sharing_an_annulus_give_the_serial_results():
+    from concurrent.futures import ThreadPoolExecutor
+
+    mat = m.Gent(Jm=100.0)  # an annulus no other test has solved
+    volts = [1e3, 3e3, 5e3, 6e3]
+    serial = [m.Annulus(mat, RATIO).solve_spectral(lam, 2.0).q for lam in (2.3, 2.6, 2.9)]
+    h = m.HybridMembrane(mat, 2.0)
+    with ThreadPoolExecutor(2) as pool:
+        stretches = list(pool.map(lambda v: h.active_stretch(voltage=v), volts))
+        qs = list(pool.map(lambda lam: h._annulus.solve_spectral(lam, 2.0).q, (2.3, 2.6, 2.9)))
+    np.testing.assert_allclose(qs, serial, rtol=0, atol=1e-10)
+    ref = m.HybridMembrane(mat, 2.0, method="shooting")
+    np.testing.assert_allclose(stretches, [ref.active_stretch(voltage=v) for v in volts],
+                               rtol=0, atol=STRETCH_TOL)
