@@ -212,10 +212,12 @@ def felupe() -> None:
     for pre, volts in ((1.2, np.linspace(0, 11.5e3, 12)), (2.0, np.linspace(0, 6e3, 13))):
         _, t_branch, b = _timed(lambda pre=pre: _fresh_branch(pre, "spectral"), repeat=1)
         n = b.stretch.size
-        h = m.HybridMembrane(GENT, pre)
-        h.branch()
         queries = volts[1:]
-        _, t_query, _ = _timed(lambda h=h, q=queries: [h.active_stretch(voltage=v) for v in q])
+        _forget()
+        h = m.HybridMembrane(GENT, pre)
+        h.branch()  # queries on a new membrane: no solutions at these voltages yet
+        _, t_query, _ = _timed(lambda h=h, q=queries: [h.active_stretch(voltage=v) for v in q],
+                               repeat=1)
         _, t_sweep, fe = _timed(lambda pre=pre, v=volts: fe_voltage_sweep(GENT, v, prestretch=pre),
                                 repeat=1)
         _, t_fe_q, _ = _timed(lambda pre=pre, v=volts[-1]: fe_voltage_sweep(
