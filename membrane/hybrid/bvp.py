@@ -109,12 +109,11 @@ def check_stretches(material: Any, lam1: Any, lam2: Any) -> None:
                     return
             material.check_stretch(lam1, lam2)
             return
-        with np.errstate(all="ignore"):
-            a, b = np.asarray(lam1, float), np.asarray(lam2, float)
-            i1 = a * a + b * b + 1.0 / (a * b) ** 2
-            ok = np.all((a > 0) & (b > 0) & np.isfinite(i1) & (i1 - 3 < jm))
-        if ok:
-            return
+        a, b = np.asarray(lam1, float), np.asarray(lam2, float)
+        if a.size and b.size and min(a.min(), b.min()) > 1e-50 and max(a.max(), b.max()) < 1e50:
+            i1 = a * a + b * b + 1.0 / (a * b) ** 2  # no overflow in this range
+            if (i1 - 3).max() < jm:
+                return
     material.check_stretch(lam1, lam2)
 
 

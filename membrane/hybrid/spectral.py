@@ -58,6 +58,7 @@ NEWTON_TOL = 1e-10
 _MAX_NEWTON = 40
 #: Factor of the rounding floor ``n^2 eps max|lam_r|`` of the error estimate.
 _FLOOR = 20.0
+_EPS = float(np.finfo(float).eps)
 
 
 @dataclass(frozen=True)
@@ -411,7 +412,7 @@ def collocate(material: Any, length: float, lam_a: float, prestretch: float,
         total += its
         lam_r = grid.ip @ y
         error = float(np.max(np.abs(grid.tail @ lam_r))
-                      + _FLOOR * grid.n**2 * np.finfo(float).eps * np.max(np.abs(lam_r)))
+                      + _FLOOR * grid.n**2 * _EPS * np.max(np.abs(lam_r)))
         best = SpectralSolution(lam_a=lam_a, prestretch=prestretch, q=float(lam_r[0]),
                                 dq=float((grid.ip @ t)[0]), y=y, t=t, grid=grid, error=error,
                                 iterations=total)
