@@ -58,10 +58,13 @@ _PUBLIC: dict[str, tuple[str, ...]] = {
         "FitResult", "drucker_check", "fit", "nominal_stress",
     ),
     "membrane.hybrid.bvp": (
-        "Annulus", "AnnulusFailure", "HybridAccuracyWarning",
+        "Annulus", "AnnulusFailure",
     ),
     "membrane.hybrid.model": (
         "HybridMembrane",
+    ),
+    "membrane.hybrid.spectral": (
+        "HybridAccuracyWarning",
     ),
     "membrane.hybrid.results": (
         "HybridBranch", "HybridPoint", "HybridProfile", "hybrid_plot",

@@ -39,15 +39,16 @@ from scipy.integrate import solve_bvp
 import membrane.hybrid.spectral as spectral
 from membrane._checks import finite_array, integer, real
 from membrane._fastcall import fast
+from membrane.hybrid._admissible import check_stretches
 from membrane.hybrid.spectral import (
     SpectralSolution,
+    _predict,
     annulus_functions,
     chebyshev_grid,
     collocate,
 )
-from membrane.materials.hyperelastic import Material
 
-__all__ = ["Annulus", "AnnulusFailure", "HybridAccuracyWarning", "check_stretches"]
+__all__ = ["Annulus", "AnnulusFailure"]
 
 #: CVODES tolerances of the shooting integrator.
 ODE_TOL = 1e-12
@@ -72,87 +73,6 @@ class AnnulusFailure(ValueError):
     Traceback (most recent call last):
     ...
     membrane.hybrid.bvp.AnnulusFailure: annulus: start q0=-0.1 is not admissible at lam_a=2.5
-    """
-
-
-def check_stretches(material: Any, lam1: Any, lam2: Any) -> None:
-    """``material.check_stretch(lam1, lam2)``, with a fast path for admissible stretches.
-
-    For a library material (whose ``check_stretch`` is the base class's) the
-    admissible case is decided by one vectorised test of positivity, finiteness and
-    ``I1 - 3 < Jm``; only a failing case (or a user override) calls the full check,
-    which raises with its message.
-
-    Parameters
-    ----------
-    material : membrane.Material
-        The material.
-    lam1, lam2 : float or ndarray
-        In-plane principal stretches (broadcast).
-
-    Examples
-    --------
-    >>> import membrane as m
-    >>> check_stretches(m.Gent(Jm=138.8), 2.0, 3.0)  # admissible: returns None
-    >>> check_stretches(m.Gent(Jm=138.8), 9.0, 9.0)  # doctest: +ELLIPSIS
-    Traceback (most recent call last):
-    ...
-    ValueError: Gent: stretch at or past the lock-up I1 - 3 >= Jm = 138.8 ...
-    """
-    if type(material).check_stretch is Material.check_stretch:
-        jm = material.lockup_invariant
-        if isinstance(lam1, float) and isinstance(lam2, float):
-            prod = lam1 * lam2
-            if lam1 > 0 and lam2 > 0 and prod > 0:
-                i1 = lam1 * lam1 + lam2 * lam2 + 1.0 / (prod * prod) if prod > 1e-150 else math.inf
-                if math.isfinite(i1) and i1 - 3 < jm:
-                    return
-            material.check_stretch(lam1, lam2)
-            return
-        a, b = np.asarray(lam1, float), np.asarray(lam2, float)
-        if a.size and b.size and min(a.min(), b.min()) > 1e-50 and max(a.max(), b.max()) < 1e50:
-            i1 = a * a + b * b + 1.0 / (a * b) ** 2  # no overflow in this range
-            if (i1 - 3).max() < jm:
-                return
-    material.check_stretch(lam1, lam2)
-
-
-def _predict(known: dict[float, SpectralSolution], keys: list[float],
-             lam_a: float) -> tuple[np.ndarray, int]:
-    """Start of Newton at ``lam_a`` from the solutions ``known`` (``keys``: sorted stretches).
-
-    The cubic Hermite through the two nearest solutions (values and tangents), when
-    they share their nodes and ``lam_a`` lies within their spacing of them; else the
-    tangent line of the nearest.
-    """
-    i = bisect.bisect_left(keys, lam_a)
-    ranked = sorted(keys[max(i - 2, 0):i + 2], key=lambda lam: abs(lam - lam_a))[:2]
-    a = known[ranked[0]]
-    if len(ranked) == 2:
-        b = known[ranked[1]]
-        h = b.lam_a - a.lam_a
-        if a.grid.n == b.grid.n and abs(lam_a - a.lam_a) <= 1.5 * abs(h):
-            u = (lam_a - a.lam_a) / h
-            h00, h10 = (1 + 2 * u) * (1 - u) ** 2, u * (1 - u) ** 2
-            h01, h11 = u * u * (3 - 2 * u), u * u * (u - 1)
-            return h00 * a.y + h10 * h * a.t + h01 * b.y + h11 * h * b.t, a.grid.n
-    return a.y + a.t * (lam_a - a.lam_a), a.grid.n
-
-
-class HybridAccuracyWarning(UserWarning):
-    """The error estimate of a hybrid solution exceeds the collocation tolerance.
-
-    ``HybridMembrane.branch`` and ``.profile`` (with ``method="spectral"``) issue
-    it; the estimates are on the results (``stretch_error``, ``voltage_error``).
-
-    Examples
-    --------
-    >>> import membrane as m
-    >>> import membrane.hybrid.spectral as spectral
-    >>> a = m.Annulus(m.Gent(Jm=138.8), 4.8)
-    >>> sol = a.solve_spectral(3.5, 2.0, orders=(8,))  # far too few nodes
-    >>> bool(sol.error > spectral.COLLOCATION_TOL)  # a branch would warn here
-    True
     """
 
 

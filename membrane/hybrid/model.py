@@ -32,15 +32,10 @@ from scipy.optimize import brentq
 
 from membrane._checks import real
 from membrane.actuator.scales import VHB4910
-from membrane.hybrid.bvp import (
-    ODE_TOL,
-    Annulus,
-    AnnulusFailure,
-    HybridAccuracyWarning,
-    check_stretches,
-)
+from membrane.hybrid._admissible import check_stretches
+from membrane.hybrid.bvp import ODE_TOL, Annulus, AnnulusFailure
 from membrane.hybrid.results import HybridBranch, HybridPoint, HybridProfile
-from membrane.hybrid.spectral import COLLOCATION_TOL
+from membrane.hybrid.spectral import COLLOCATION_TOL, HybridAccuracyWarning
 
 __all__ = ["HybridMembrane"]
 

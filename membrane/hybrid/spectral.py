@@ -33,6 +33,7 @@ branch point (see ``benchmarks/bench_hybrid.py``).
 
 from __future__ import annotations
 
+import bisect
 import functools
 import math
 from dataclasses import dataclass
@@ -44,8 +45,8 @@ from scipy.linalg.lapack import dgesv
 
 from membrane._fastcall import fast
 
-__all__ = ["COLLOCATION_TOL", "ORDERS", "SpectralSolution", "annulus_functions", "chebyshev_grid",
-           "collocate"]
+__all__ = ["COLLOCATION_TOL", "ORDERS", "HybridAccuracyWarning", "SpectralSolution",
+           "annulus_functions", "chebyshev_grid", "collocate"]
 
 #: Node counts ``n`` tried in turn until the error estimate meets the tolerance.
 ORDERS = (20, 28, 40, 56)
@@ -59,6 +60,23 @@ _MAX_NEWTON = 40
 #: Factor of the rounding floor ``n^2 eps max|lam_r|`` of the error estimate.
 _FLOOR = 20.0
 _EPS = float(np.finfo(float).eps)
+
+
+class HybridAccuracyWarning(UserWarning):
+    """The error estimate of a hybrid solution exceeds the collocation tolerance.
+
+    ``HybridMembrane.branch`` and ``.profile`` (with ``method="spectral"``) issue
+    it; the estimates are on the results (``stretch_error``, ``voltage_error``).
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> import membrane.hybrid.spectral as spectral
+    >>> a = m.Annulus(m.Gent(Jm=138.8), 4.8)
+    >>> sol = a.solve_spectral(3.5, 2.0, orders=(8,))  # far too few nodes
+    >>> bool(sol.error > spectral.COLLOCATION_TOL)  # a branch would warn here
+    True
+    """
 
 
 @dataclass(frozen=True)
@@ -419,3 +437,25 @@ def collocate(material: Any, length: float, lam_a: float, prestretch: float,
         if error <= COLLOCATION_TOL:
             break
     return best
+
+
+def _predict(known: dict[float, SpectralSolution], keys: list[float],
+             lam_a: float) -> tuple[np.ndarray, int]:
+    """Start of Newton at ``lam_a`` from the solutions ``known`` (``keys``: sorted stretches).
+
+    The cubic Hermite through the two nearest solutions (values and tangents), when
+    they share their nodes and ``lam_a`` lies within their spacing of them; else the
+    tangent line of the nearest.
+    """
+    i = bisect.bisect_left(keys, lam_a)
+    ranked = sorted(keys[max(i - 2, 0):i + 2], key=lambda lam: abs(lam - lam_a))[:2]
+    a = known[ranked[0]]
+    if len(ranked) == 2:
+        b = known[ranked[1]]
+        h = b.lam_a - a.lam_a
+        if a.grid.n == b.grid.n and abs(lam_a - a.lam_a) <= 1.5 * abs(h):
+            u = (lam_a - a.lam_a) / h
+            h00, h10 = (1 + 2 * u) * (1 - u) ** 2, u * (1 - u) ** 2
+            h01, h11 = u * u * (3 - 2 * u), u * u * (u - 1)
+            return h00 * a.y + h10 * h * a.t + h01 * b.y + h11 * h * b.t, a.grid.n
+    return a.y + a.t * (lam_a - a.lam_a), a.grid.n

@@ -11,7 +11,7 @@ import pytest
 
 import membrane as m
 import membrane.hybrid.spectral as spectral
-from membrane.hybrid.bvp import check_stretches
+from membrane.hybrid._admissible import check_stretches
 from membrane.hybrid.spectral import COLLOCATION_TOL, annulus_functions, collocate
 
 GENT = m.Gent(Jm=138.8)  # VHB 4910, Sec. 5.5.3
