@@ -52,6 +52,8 @@ __all__ = ["Annulus", "AnnulusFailure"]
 
 #: CVODES tolerances of the shooting integrator.
 ODE_TOL = 1e-12
+#: Spectral solutions kept per annulus (over all pre-stretches) as warm starts.
+_MAX_STORED = 4096
 
 
 def _ode_options() -> dict:
@@ -204,9 +206,9 @@ class Annulus:
                                  f"{exc}") from None
         if orders is None:
             with self._lock:
-                if len(known) > 4096:
-                    known.clear()
-                    keys.clear()
+                if sum(len(k) for k in self._solution_keys.values()) > _MAX_STORED:
+                    for store in (*self._solutions.values(), *self._solution_keys.values()):
+                        store.clear()
                 if lam_a not in known:
                     bisect.insort(keys, lam_a)
                 known[lam_a] = sol

@@ -210,3 +210,14 @@ def test_threads_sharing_an_annulus_give_the_serial_results():
     ref = m.HybridMembrane(mat, 2.0, method="shooting")
     np.testing.assert_allclose(stretches, [ref.active_stretch(voltage=v) for v in volts],
                                rtol=0, atol=STRETCH_TOL)
+
+
+def test_solution_store_is_bounded(monkeypatch):
+    import membrane.hybrid.bvp as bvp
+
+    monkeypatch.setattr(bvp, "_MAX_STORED", 5)
+    an = m.Annulus(GENT, RATIO)
+    for k in range(12):
+        an.solve_spectral(2.0 + 0.05 * k, 1.5 + 0.5 * (k % 2))
+    assert sum(len(v) for v in an._solutions.values()) <= 6
+    assert all(sorted(an._solutions[p]) == an._solution_keys[p] for p in an._solutions)
