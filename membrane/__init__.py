@@ -63,6 +63,9 @@ _PUBLIC: dict[str, tuple[str, ...]] = {
     "membrane.hybrid.model": (
         "HybridMembrane",
     ),
+    "membrane.hybrid.spectral": (
+        "HybridAccuracyWarning",
+    ),
     "membrane.hybrid.results": (
         "HybridBranch", "HybridPoint", "HybridProfile", "hybrid_plot",
         "hybrid_profile_plot",
