@@ -57,6 +57,7 @@ def figure(frcs: dict[str, m.ResponseBranch], zoom: dict[str, m.ResponseBranch],
     branch_plot(list(zoom.values()), ax=a2, units="si", labels=list(zoom))
     a1.set_title("(a) 2 kV DC + 0.2 kV AC, c = 0.05")
     a2.set_title("(b) zoom: the viscoelastic resonance")
+    a1.set_ylim(top=1.05)  # room for the legend above the long-term peak (0.71)
     a1.legend(fontsize=7, loc="upper right")
     a2.set_ylim(0.0, 0.5)  # room for the legend above the curves
     a2.legend(fontsize=7, loc="upper left")
