@@ -2,7 +2,10 @@
 
 :func:`simulate` integrates ``x' = f(x, phi(tau))`` with casadi's CVODES
 interface in one call over the output grid; the voltage is piecewise linear
-between its samples (exact for a constant or a step held over the run).
+between its samples (exact for a constant or a step held over the run).  A
+periodic voltage (a :class:`~membrane.periodic.waveform.Waveform` or DC + AC at
+``omega``) is a casadi expression of the time inside the ODE instead: one CVODES
+run with fixed parameters, no samples, no restart at the output points.
 
 :func:`dynamic_snap_through` finds the smallest step voltage that makes the
 undamped membrane, at rest at the pre-stretch, escape over the potential
@@ -18,12 +21,18 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-import casadi as ca
 import numpy as np
 from scipy.optimize import brentq
 
-from gyromembrane.units import UnitError, is_quantity, nondimensional
 from membrane._checks import integer, is_real, real
+from membrane.actuator._forcing import (
+    is_periodic,
+    periodic_arguments,
+    periodic_run,
+    sampled_run,
+    time_reached,
+    units,
+)
 from membrane.actuator.equilibria import _check_membrane, folds
 from membrane.actuator.membrane import CircularMembrane
 from membrane.actuator.roots import stretch_range
@@ -74,6 +83,11 @@ class SimulationResult:
         The simulated membrane.
     inelastic : numpy.ndarray or None
         Inelastic stretches of a viscoelastic membrane, shape (n_branches, n); else None.
+    waveform : Waveform or None
+        The periodic voltage ``phi = waveform.values(omega * t)`` (nondimensional levels),
+        or None for a constant, sampled or callable voltage.
+    omega : float or None
+        Its forcing angular frequency (rad per unit tau).
 
     Examples
     --------
@@ -89,6 +103,8 @@ class SimulationResult:
     phi: np.ndarray
     membrane: CircularMembrane
     inelastic: np.ndarray | None = None
+    waveform: Any = None
+    omega: float | None = None
 
     @property
     def states(self) -> np.ndarray:
@@ -254,6 +270,9 @@ def simulate(
     times: Sequence[float] | np.ndarray | None = None,
     *,
     voltage: Any = None,
+    omega: Any = None,
+    phi_dc: Any = None,
+    phi_ac: Any = None,
 ) -> SimulationResult:
     """Integrate Eq. 5.7 with CVODES (casadi), with the inelastic stretches if viscoelastic.
 
@@ -267,8 +286,10 @@ def simulate(
     ----------
     membrane : CircularMembrane
         The actuator.
-    phi : float, callable or array_like
-        Voltage: a constant (step at tau = 0), a function ``phi(tau)`` sampled
+    phi : float, callable, array_like or Waveform
+        Voltage: a :class:`~membrane.periodic.waveform.Waveform` at ``omega``
+        (inside the ODE, exact; see ``omega``), a constant (step at tau = 0), a function
+        ``phi(tau)`` sampled
         at the ``n_points`` output times, or samples on the uniform grid
         ``linspace(0, t_final, len(phi))`` (or at ``times``); linear between samples.
         A callable is sampled at the output times: choose ``n_points`` fine enough
@@ -288,6 +309,17 @@ def simulate(
     voltage : Quantity or callable, optional
         Keyword only, instead of ``phi``: volts (``kilovolts(4.6)``; an array quantity
         gives samples), or a function of the time in s returning volts.
+    omega : float or Quantity, optional
+        Keyword only: forcing angular frequency Omega (> 0, rad per unit tau; ``hz(f)``
+        in SI) of a periodic voltage ``phi(tau) = dc + ac * shape(Omega tau)``, the
+        waveform's phase being zero at tau = 0.  It is integrated with the voltage as a
+        casadi expression of tau in the ODE: one CVODES run over the output grid
+        (``n_points`` or ``times``), no sampling error and no restart per sample.
+    phi_dc, phi_ac : float or Quantity, optional
+        Keyword only, with ``omega``: DC level and AC amplitude (>= 0); they replace
+        the levels of a waveform ``phi`` (its shape is kept), or without one give
+        ``phi_dc + phi_ac cos(Omega tau)``.  In SI (``kilovolts(...)``, with ``omega``
+        and ``t_final`` as quantities) they are required.
 
     Returns
     -------
@@ -308,9 +340,26 @@ def simulate(
     >>> res = m.simulate(mem, voltage=kilovolts(4.0), t_final=milliseconds(20))
     >>> round(float(res.time_s[-1]), 6), round(float(res.voltage_v[0]), 6)
     (0.02, 4000.0)
+
+    DC + AC voltage inside the ODE (nondimensional, then SI with the same membrane):
+
+    >>> mem2 = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0, damping=0.05)
+    >>> res = m.simulate(mem2, m.Waveform(0.2, 0.01), t_final=40.0, omega=1.5)
+    >>> round(float(res.phi[0]), 12), res.omega
+    (0.21, 1.5)
+    >>> from gyromembrane.units import hz
+    >>> res = m.simulate(mem, t_final=milliseconds(20), omega=hz(200),
+    ...                  phi_dc=kilovolts(4.0), phi_ac=kilovolts(0.2))
+    >>> round(float(res.voltage_v[0]), 6), round(float(res.voltage_v[125]), 6)  # t = 2.5 ms
+    (4200.0, 3800.0)
     """
     membrane = _check_membrane(membrane)
-    phi, t_final, times = _units(membrane, phi, t_final, times, voltage)
+    forcing = None
+    if is_periodic(phi, voltage, omega, phi_dc, phi_ac):
+        forcing, t_final, times = periodic_arguments(membrane, phi, voltage, omega, phi_dc,
+                                                     phi_ac, t_final, times)
+    else:
+        phi, t_final, times = units(membrane, phi, t_final, times, voltage)
     t_final = _positive("t_final", t_final)
     n_points = integer("simulate", "n_points", n_points, minimum=2)
     _check_points("simulate", "n_points", n_points)
@@ -320,12 +369,19 @@ def simulate(
     _positive("rtol", rtol)
     _positive("atol", atol)
     grid = None if times is None else _times(times, t_final)
-    t, values = _samples(phi, n_points, t_final, grid)
-    if np.max(np.abs(values)) > MAX_PHI:
+    if forcing is None:
+        t, values = _samples(phi, n_points, t_final, grid)
+        top = values[np.argmax(np.abs(values))]
+    else:
+        t = np.linspace(0.0, t_final, n_points) if grid is None else grid
+        top = forcing.bound
+    if abs(top) > MAX_PHI:
         raise ValueError(
             f"simulate: |phi| must be <= {MAX_PHI:g} (the electrostatic term phi^2 lam^3 of "
-            f"Eq. 5.7 overflows beyond), got {values[np.argmax(np.abs(values))]!r}"
+            f"Eq. 5.7 overflows beyond), got {top!r}"
         )
+    if forcing is not None:
+        values = forcing.values(t)
     k = membrane.n_states
     what = "[stretch, rate]" if k == 2 else f"[stretch, rate, {k - 2} inelastic stretches]"
     count = "two" if k == 2 else str(k)
@@ -347,20 +403,14 @@ def simulate(
     if k > 2 and not np.all(x0[2:] > 0):
         raise ValueError(f"x0: the inelastic stretches must be positive, got {x0[2:]!r}")
 
-    x, u, tau = ca.SX.sym("x", k), ca.SX.sym("u", 3), ca.SX.sym("t")
-    ode = membrane.ode(x, u[0] + u[1] * (tau - u[2]))
-    dae = {"x": x, "u": u, "t": tau, "ode": ode}
     opts = {"abstol": atol, "reltol": rtol, "max_num_steps": 100_000,
             "min_step_size": 1e-14 * max(1.0, t_final), **_QUIET}
-    integ = ca.integrator("membrane_cvodes", "cvodes", dae, 0.0, t, opts)
-    controls = np.zeros((3, t.size))
-    controls[0, 1:] = values[:-1]
-    controls[1, 1:] = np.diff(values) / np.diff(t)
-    controls[2, 1:] = t[:-1]
+    run = sampled_run(membrane, opts, t, values) if forcing is None else periodic_run(
+        membrane, opts, t, forcing)
     try:
-        xf = np.asarray(integ(x0=x0, u=controls)["xf"])
+        xf = np.column_stack([x0, np.asarray(run(0, t.size - 1, x0))])
     except RuntimeError:
-        reached, state = _time_reached(dae, opts, t, x0, controls)
+        reached, state = time_reached(run, t, x0)
         span = (f"phi = {values[0]:.6g}" if np.all(values == values[0]) else
                 f"phi from {values.min():.6g} to {values.max():.6g}")
         raise SimulationError(
@@ -371,69 +421,9 @@ def simulate(
             f"too tight for this run"
         ) from None
     return SimulationResult(t=t, stretch=xf[0], rate=xf[1], phi=values, membrane=membrane,
-                            inelastic=xf[2:] if k > 2 else None)
-
-
-def _units(membrane: CircularMembrane, phi: Any, t_final: Any, times: Any,
-           voltage: Any) -> tuple[Any, Any, Any]:
-    """Nondimensional ``(phi, t_final, times)`` from a nondimensional or an SI call."""
-    if (phi is None) == (voltage is None):
-        raise TypeError("simulate: give exactly one of phi (nondimensional) and voltage= "
-                        f"(volts), got phi={phi!r}, voltage={voltage!r}")
-    if t_final is None:
-        raise TypeError("simulate: t_final is required (tau, or seconds(...) with voltage=)")
-    scales = membrane.scales
-    physical = voltage is not None or is_quantity(phi)
-    if voltage is None:
-        voltage = phi
-    for name, value in (("t_final", t_final), ("times", times)):
-        if value is not None and is_quantity(value) != physical:
-            raise UnitError(
-                f"simulate: {name}={value!r} mixes units with the voltage: give voltage= in "
-                "volts with times in seconds (gyromembrane.units), or phi and times as plain "
-                "nondimensional numbers")
-    if not physical:
-        return phi, t_final, times
-    t_scale = None if scales is None else scales.time
-    v_scale = None if scales is None else scales.voltage
-    t_final = nondimensional(t_final, "time", t_scale, "t_final")
-    if times is not None:
-        times = nondimensional(times, "time", t_scale, "times")
-    if callable(voltage) and not is_quantity(voltage):
-        fn = voltage
-
-        def phi(tau: float) -> float:
-            value = fn(tau * t_scale)
-            if not is_quantity(value):
-                raise UnitError(f"simulate: voltage(t) must return volts (a Quantity), got "
-                                f"{value!r} at t = {tau * t_scale:.6g} s")
-            return nondimensional(value, "voltage", v_scale, "voltage(t)")
-
-        return phi, t_final, times
-    if not is_quantity(voltage):
-        raise UnitError(f"simulate: voltage={voltage!r} is a plain number; voltage= takes volts "
-                        "(e.g. kilovolts(4.6)); pass a nondimensional voltage as phi")
-    return nondimensional(voltage, "voltage", v_scale, "voltage"), t_final, times
-
-
-def _time_reached(dae: dict, opts: dict, t: np.ndarray, x0: np.ndarray,
-                  controls: np.ndarray) -> tuple[float, np.ndarray]:
-    """Last output time CVODES reaches (and the state there), integrating chunk by chunk."""
-    start, state = 0, np.asarray(x0, dtype=float)
-    while start < t.size - 1:
-        chunk = max(1, (t.size - 1 - start) // 16) if t.size - 1 - start > 32 else 1
-        stop = start + chunk
-        integ = ca.integrator("membrane_cvodes_probe", "cvodes", dae, float(t[start]),
-                              t[start + 1:stop + 1], opts)
-        try:
-            xf = np.asarray(integ(x0=state, u=controls[:, start + 1:stop + 1])["xf"])
-        except RuntimeError:
-            if chunk == 1:
-                break
-            t, controls = t[: stop + 1], controls[:, : stop + 1]  # refine inside this chunk
-            continue
-        start, state = stop, xf[:, -1]
-    return float(t[start]), state
+                            inelastic=xf[2:] if k > 2 else None,
+                            waveform=None if forcing is None else forcing.waveform,
+                            omega=None if forcing is None else forcing.omega)
 
 
 def dynamic_snap_through(membrane: CircularMembrane, stretch_max: float | None = None) -> float:
