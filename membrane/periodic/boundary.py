@@ -10,9 +10,9 @@ DC equilibrium) by continuation in phi_ac until it first loses stability:
   subharmonic one; located by regula falsi on ``(1 + rho1)(1 + rho2)``.
 
 (With damping, ``|rho1 rho2| < 1``, so no other loss of stability exists.)
-Selected points are verified by long CVODES runs (400 periods) (exact voltage, stroboscopic
-samples once per period): started next to the orbit (a kick of 1e-4 of its
-amplitude), the membrane stays at 10 % below the boundary (the kick decays) and
+Selected points are verified by long CVODES runs of ``m.simulate`` (400 periods, the
+exact voltage inside the ODE, sampled once per period): started next to the orbit (a kick
+of 1e-4 of its amplitude), the membrane stays at 10 % below the boundary (the kick decays) and
 leaves at 10 % above (the distance grows, or it snaps to the lock-up).
 """
 
@@ -27,14 +27,18 @@ import numpy as np
 from membrane._checks import finite_array, integer, real
 from membrane.actuator.continuation import continuation
 from membrane.actuator.membrane import CircularMembrane
+from membrane.actuator.simulate import SimulationError, simulate
 from membrane.periodic import _inputs as inp
 from membrane.periodic.branch import _locate_pd, _pd_test
-from membrane.periodic.floquet import stroboscopic
+from membrane.periodic.floquet import ATOL, RTOL
 from membrane.periodic.harmonic import harmonic_system, scaled_function
 from membrane.periodic.orbit import floquet_multipliers, rest_equilibrium
 from membrane.periodic.waveform import Waveform
 
 __all__ = ["BoundaryCheck", "StabilityBoundary", "ac_stability_boundary"]
+
+#: CVODES tolerances of the checks (those of the monodromy and floquet.stroboscopic).
+TOLERANCES = {"rtol": RTOL, "atol": ATOL}
 
 
 @dataclass(frozen=True)
@@ -186,9 +190,10 @@ def _verify(membrane: CircularMembrane, phi_dc: float, omega: float, crit: float
         ref = below
     kick = 1e-4 * max(ref.amplitude, 1e-2)
     x0 = [ref.stretch[0] + kick, ref.rate[0]]
-    try:
-        strobe = stroboscopic(membrane, Waveform(phi_dc, ac), omega, x0, periods)
-    except RuntimeError:  # CVODES stopped at the lock-up: snap-through
+    try:  # one CVODES run with the voltage inside the ODE, sampled once per period
+        strobe = simulate(membrane, Waveform(phi_dc, ac), periods * 2 * math.pi / omega,
+                          x0=x0, n_points=periods + 1, omega=omega, **TOLERANCES).states[:, 1:]
+    except SimulationError:  # CVODES stopped at the lock-up: snap-through
         return BoundaryCheck(omega, ac, True, math.inf)
     dist = np.abs(strobe[0] - ref.stretch[0])
     first, last = float(np.max(dist[:10])), float(np.max(dist[-10:]))
