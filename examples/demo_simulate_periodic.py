@@ -36,12 +36,18 @@ def run(out: pathlib.Path) -> list[tuple]:
          "m.periodic_orbit (H = 20)", 0.0,
          float(np.max(np.abs(res.stretch[last] - orbit.stretch)))),
     ]
-    t_short = np.linspace(0.0, 10 * period, 10 * 3200 + 1)
-    sampled = m.simulate(mem, orbit.waveform.values(omega * t_short), t_short[-1])
-    exact = m.simulate(mem, orbit.waveform, t_short[-1], omega=omega, times=t_short)
-    rows.append(("10 periods: sampled voltage (3200 per period) vs waveform in the ODE",
-                 "linear interpolation error h^2", 0.0,
-                 float(np.max(np.abs(sampled.states - exact.states)))))
+    # the sampled path's linear interpolation error falls as h^2 towards the waveform run
+    t_final, tight = 10 * period, {"rtol": 1e-12, "atol": 1e-14}
+    gaps = []
+    for per_period in (200, 400):
+        t = np.linspace(0.0, t_final, 10 * per_period + 1)
+        sampled = m.simulate(mem, orbit.waveform.values(omega * t), t_final, **tight)
+        exact = m.simulate(mem, orbit.waveform, t_final, omega=omega, times=t, **tight)
+        gaps.append(float(np.max(np.abs(sampled.states - exact.states))))
+    rows.append(("10 periods: sampled voltage (400 per period) vs waveform in the ODE",
+                 "m.simulate, rtol 1e-12", None, gaps[1]))
+    rows.append(("  its ratio at 200 / 400 samples per period", "h^2 (linear interpolation)",
+                 4.0, gaps[0] / gaps[1]))
     visco = m.CircularMembrane(
         m.ViscoelasticMaterial(equilibrium=m.Gent(), branches=[(m.NeoHookean(), 1.0, 5.0)]),
         chi=1.0, damping=0.05)
@@ -70,11 +76,10 @@ def run(out: pathlib.Path) -> list[tuple]:
     ax2.set_xlabel(r"phase $\tau / T$ (-)")
     ax2.set_ylabel(r"stretch $\lambda$ (-)")
     ax2.set_title(f"last period: max diff {rows[0][3]:.1e}")
-    ax2.legend(loc="lower left", fontsize=8)
+    ax2.legend(loc="upper center", fontsize=8)
     fig.suptitle(r"Gent $J_m$ = 138.8, $\chi$ = 1, c = 0.05, $\phi$ = 0.2 + 0.01 cos(1.5 $\tau$)",
                  fontsize=10)
-    fig.tight_layout()
-    fig.savefig(out / "simulate_periodic.png", dpi=120)
+    fig.savefig(out / "simulate_periodic.png", dpi=120, bbox_inches="tight")
     plt.close(fig)
     assert math.isfinite(rows[0][3])
     return rows
