@@ -18,6 +18,7 @@ gives only its shape, since its own ``dc``/``ac`` are nondimensional.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -57,6 +58,12 @@ class Periodic:
     def expression(self, tau: ca.SX, p: ca.SX) -> ca.SX:
         """``phi(tau)`` with ``p = [Omega, dc, ac]`` symbolic (one integrator per shape)."""
         return p[1] + p[2] * self.waveform.shape(p[0] * tau)
+
+    def describe(self) -> str:
+        """The voltage in words, for messages."""
+        w = self.waveform
+        shape = "cos(Omega tau)" if (w.cos, w.sin) == ((1.0,), ()) else "shape(Omega tau)"
+        return f"phi = {w.dc:.6g} + {w.ac:.6g} {shape} at Omega = {self.omega:.6g}"
 
     @property
     def parameters(self) -> list[float]:
@@ -209,6 +216,11 @@ def sampled_run(membrane: CircularMembrane, opts: dict, t: np.ndarray,
 def periodic_run(membrane: CircularMembrane, opts: dict, t: np.ndarray,
                   forcing: Periodic) -> Run:
     """The voltage inside the ODE: fixed parameters, no restart at the output points."""
+
+    # CVODES' step limit counts per output interval: allow it per forcing period spanned, so
+    # a long run with few outputs is not cut short (the guard against a stall stays finite)
+    spans = max(1, math.ceil(float(np.max(np.diff(t))) * forcing.omega / (2 * math.pi)))
+    opts = {**opts, "max_num_steps": opts["max_num_steps"] * spans}
 
     def run(start: int, stop: int, state: np.ndarray) -> Any:
         _, integ = periodic_integrator(membrane, forcing, t[start + 1:stop + 1], opts,

@@ -411,7 +411,8 @@ def simulate(
         xf = np.column_stack([x0, np.asarray(run(0, t.size - 1, x0))])
     except RuntimeError:
         reached, state = time_reached(run, t, x0)
-        span = (f"phi = {values[0]:.6g}" if np.all(values == values[0]) else
+        span = (forcing.describe() if forcing is not None else
+                f"phi = {values[0]:.6g}" if np.all(values == values[0]) else
                 f"phi from {values.min():.6g} to {values.max():.6g}")
         raise SimulationError(
             f"simulate: CVODES could not integrate {membrane!r} at {span} beyond tau = "

@@ -127,8 +127,18 @@ def test_si_call_equals_the_nondimensional_one():
 
 
 def test_snap_through_under_ac_is_one_clear_error():
-    with pytest.raises(m.SimulationError, match=r"phi from .* beyond tau = "):
+    match = r"phi = 0.2 \+ 2 cos\(Omega tau\) at Omega = 1.5 beyond tau = "
+    with pytest.raises(m.SimulationError, match=match):
         m.simulate(MEM, m.Waveform(0.2, 2.0), 200.0, omega=OMEGA, n_points=11)
+
+
+def test_few_outputs_over_a_long_run():
+    # CVODES' step limit counts per output interval; one interval of 400 periods must pass
+    orbit = m.periodic_orbit(MEM, 0.2, 0.01, OMEGA)
+    ends = m.simulate(MEM, WAVE, 400 * PERIOD, omega=OMEGA, n_points=2)
+    assert ends.t.size == 2
+    assert ends.stretch[-1] == pytest.approx(orbit.stretch[0], abs=1e-8)
+    assert ends.rate[-1] == pytest.approx(orbit.rate[0], abs=1e-8)
 
 
 _SI = m.CircularMembrane.from_physical(m.VHB4910.material, m.VHB4910.shear_modulus,
