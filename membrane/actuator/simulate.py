@@ -305,7 +305,8 @@ def simulate(
         CVODES tolerances.
     times : array_like or Quantity, optional
         Sample times of ``phi`` samples on a non-uniform grid (strictly increasing,
-        from 0 to ``t_final``); they are also the output times.
+        from 0 to ``t_final``); they are also the output times.  With a periodic
+        voltage (``omega``) they are the output times only.
     voltage : Quantity or callable, optional
         Keyword only, instead of ``phi``: volts (``kilovolts(4.6)``; an array quantity
         gives samples), or a function of the time in s returning volts.
