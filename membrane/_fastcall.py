@@ -79,13 +79,18 @@ class FastCall:
             out.append(dense.reshape(cols, rows).T if cols > 1 else dense.reshape(rows, 1))
         return out
 
-    def dense_vector_call(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-        """For ``F(x, p) -> (r, J)`` with dense outputs: evaluate at ``x = y[:-1], p = y[-1]``.
+    def set_input(self, index: int, value: Any) -> None:
+        """Store the value of input ``index`` (kept by :meth:`dense_vector_call`)."""
+        self._args[index][:] = np.ravel(value, order="F")
 
-        Returns ``(r, J)`` as fresh arrays (``J`` of shape (n, n + 1)), or None when an
-        output is sparse (then use ``__call__``).
+    def dense_vector_call(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        """For ``F(x, p, ...) -> (r, J)`` with dense outputs: evaluate at ``x = y[:-1], p = y[-1]``.
+
+        Further inputs keep the values last stored (:meth:`set_input`).  Returns
+        ``(r, J)`` as fresh arrays (``J`` of shape (n, n + 1)), or None when an output
+        is sparse (then use ``__call__``).
         """
-        if len(self._args) != 2 or any(index is not None for _, _, index in self._out):
+        if len(self._args) < 2 or any(index is not None for _, _, index in self._out):
             return None
         self._args[0][:] = y[:-1]
         self._args[1][0] = y[-1]

@@ -11,10 +11,21 @@ by arclength ``s``:
   corrections and after turns sharper than ``max_angle``);
 - fold detection (sign change of the p-component of the tangent), each fold
   located exactly by the Moore-Spence system ``F = 0, F_x v = 0, c.v = 1``
-  (second derivatives by casadi);
+  (its second derivatives ``d(F_x v)/dx`` by one forward sweep of casadi AD
+  through ``[F_x F_p]`` in the direction ``v``);
 - an optional stability callback ``stability(x, p) -> bool`` at every point.
 
 Jacobians come from casadi AD of ``F`` (SX Functions are expanded for speed).
+``F`` may have a third input ``a`` (a vector held fixed during a run, given as
+``parameters``): one Function then serves a whole family of problems.
+
+What is derived from ``F`` (the residual-Jacobian Function and, at the first
+fold, the forward derivative of that Jacobian for the Moore-Spence system) is cached: a
+per-thread LRU of :data:`CACHE_SIZE` entries keyed by the identity of ``F``.
+Each entry holds a reference to its ``F``, so an ``id`` cannot be reused by
+another Function while the entry lives, and a hit also checks ``entry is F``.
+Repeated runs on the same Function (branches, folds, parameter families) reuse
+it; :func:`clear_cache` empties it.
 
 Examples
 --------
@@ -32,6 +43,8 @@ The unit circle ``x^2 + p^2 = 1`` has folds at ``p = +-1``:
 from __future__ import annotations
 
 import math
+import threading
+from collections import OrderedDict
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Literal
@@ -43,7 +56,11 @@ from tqdm.auto import tqdm
 from membrane._checks import finite_array, flag, integer, is_real, optional_callable, real
 from membrane._fastcall import FastCall
 
-__all__ = ["ContinuationFold", "ContinuationResult", "StopReason", "continuation"]
+__all__ = ["CACHE_SIZE", "ContinuationFold", "ContinuationResult", "StopReason", "clear_cache",
+           "continuation"]
+
+#: Number of derived systems (one per casadi Function) kept per thread.
+CACHE_SIZE = 32
 
 StopReason = Literal["p_bounds", "x_bounds", "stop", "max_steps", "step_min", "newton"]
 
@@ -134,41 +151,119 @@ class _System:
     def __init__(self, F: ca.Function, n: int) -> None:
         if not isinstance(F, ca.Function):
             raise TypeError(f"F must be a casadi.Function, got {F!r}")
-        if F.n_in() != 2 or F.n_out() < 1:
-            raise ValueError(f"F must have two inputs (x, p) and one output, got {F.n_in()} "
-                             f"inputs and {F.n_out()} outputs")
+        if F.n_in() not in (2, 3) or F.n_out() < 1:
+            raise ValueError(f"F must have two inputs (x, p), or three (x, p, a), and one "
+                             f"output, got {F.n_in()} inputs and {F.n_out()} outputs")
         if F.size_in(0) != (n, 1) or F.numel_in(1) != 1 or F.size_out(0) != (n, 1):
             raise ValueError(
                 f"F must map x of shape ({n}, 1) and scalar p to ({n}, 1); its sizes are "
                 f"{F.size_in(0)}, {F.size_in(1)} -> {F.size_out(0)}"
             )
         sym = ca.SX if F.is_a("SXFunction") else ca.MX
-        x, p, v, c = sym.sym("x", n), sym.sym("p"), sym.sym("v", n), sym.sym("c", n)
-        r = F(x, p)
+        x, p = sym.sym("x", n), sym.sym("p")
+        #: number of fixed parameters (the third input), 0 without one
+        self.n_parameters = F.numel_in(2) if F.n_in() == 3 else 0
+        a = [sym.sym("a", self.n_parameters)] if self.n_parameters else []
+        r = F.call([x, p, *a])[0]
         jx, jp = ca.jacobian(r, x), ca.jacobian(r, p)
-        self.jac = ca.Function("residual_jacobian", [x, p], [r, ca.horzcat(jx, jp)])
+        self.jac = ca.Function("residual_jacobian", [x, p, *a], [r, ca.horzcat(jx, jp)])
         self._fast = FastCall(self.jac)
         self.last_jacobian = np.zeros((n, n + 1))
-        self._symbols = (x, p, v, c, r, jx)
-        self._moore_spence: ca.Function | None = None
+        self._jacobian_derivative: ca.Function | None = None
+        self.parameters = np.zeros(self.n_parameters)
         self.n = n
+        #: in use by a run (a nested run on the same F, e.g. from a callback, builds its own)
+        self.busy = False
+
+    def set_parameters(self, values: np.ndarray) -> None:
+        """Fix the third input of F for the following evaluations."""
+        self.parameters = np.asarray(values, dtype=float).ravel().copy()
+        if self.n_parameters:
+            self._fast.set_input(2, self.parameters)
 
     @property
-    def moore_spence(self) -> ca.Function:
-        """Moore-Spence system and its Jacobian, built at the first fold (second derivatives)."""
-        if self._moore_spence is None:
-            x, p, v, c, r, jx = self._symbols
-            g = ca.vertcat(r, ca.mtimes(jx, v), ca.dot(c, v) - 1)
-            z = ca.vertcat(x, p, v)
-            self._moore_spence = ca.Function("moore_spence", [z, c], [g, ca.jacobian(g, z)])
-        return self._moore_spence
+    def jacobian_derivative(self) -> ca.Function:
+        """Forward derivative of ``[F_x F_p]`` (built at the first fold, then cached).
+
+        By the symmetry of second derivatives, ``d(F_x v)/d(x, p)`` is the
+        derivative of ``[F_x F_p]`` in the direction ``(v, 0)``: one forward
+        sweep, exact, and 10-30 times cheaper to build than the symbolic
+        Jacobian of the Moore-Spence system.
+        """
+        if self._jacobian_derivative is None:
+            self._jacobian_derivative = self.jac.forward(1)
+        return self._jacobian_derivative
+
+    def moore_spence_eval(self, z: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Moore-Spence residual ``[F; F_x v; c.v - 1]`` at ``z = (x, p, v)`` and its Jacobian."""
+        n = self.n
+        y, v = z[:n + 1], z[n + 1:]
+        r, j = self.eval(y)
+        extra = [self.parameters] if self.n_parameters else []
+        seed = [np.zeros(self.n_parameters)] if self.n_parameters else []
+        dj = np.asarray(self.jacobian_derivative(y[:-1], y[-1], *extra, r, j, v, 0.0,
+                                                 *seed)[1], dtype=float)
+        jx = j[:, :n]
+        g = np.concatenate([r, jx @ v, [float(c @ v) - 1.0]])
+        jg = np.zeros((2 * n + 1, 2 * n + 1))
+        jg[:n, :n + 1] = j
+        jg[n:2 * n, :n + 1] = dj
+        jg[n:2 * n, n + 1:] = jx
+        jg[2 * n, n + 1:] = c
+        return g, jg
 
     def eval(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         out = self._fast.dense_vector_call(y)
         if out is not None:
             return out
-        r, j = self._fast(y[:-1], y[-1])
+        extra = [self.parameters] if self.n_parameters else []
+        r, j = self._fast(y[:-1], y[-1], *extra)
         return r.ravel(), j
+
+
+_LOCAL = threading.local()
+
+
+def _system(F: ca.Function, n: int) -> _System:
+    """The cached :class:`_System` of ``F`` (see the module docstring), built on a miss."""
+    cache = getattr(_LOCAL, "systems", None)
+    if cache is None:
+        cache = _LOCAL.systems = OrderedDict()
+    entry = cache.get(id(F))
+    if entry is not None and entry[0] is F and entry[1].n == n and not entry[1].busy:
+        cache.move_to_end(id(F))
+        return entry[1]
+    system = _System(F, n)
+    if entry is not None and entry[0] is F and entry[1].busy:
+        return system  # nested run: leave the cached one to its owner
+    cache[id(F)] = (F, system)
+    while len(cache) > CACHE_SIZE:
+        cache.popitem(last=False)
+    return system
+
+
+def clear_cache() -> int:
+    """Empty this thread's cache of derived systems.
+
+    Returns
+    -------
+    int
+        Number of entries removed.
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> x, p = ca.SX.sym("x"), ca.SX.sym("p")
+    >>> F = ca.Function("F", [x, p], [x - p])
+    >>> _ = continuation(F, [0.0], 0.0, p_bounds=(0, 1))
+    >>> clear_cache() >= 1, clear_cache()
+    (True, 0)
+    """
+    cache = getattr(_LOCAL, "systems", None)
+    count = len(cache) if cache else 0
+    if cache:
+        cache.clear()
+    return count
 
 
 def _finite(*arrays: np.ndarray) -> bool:
@@ -233,8 +328,7 @@ def _locate_fold(system: _System, y0: np.ndarray, y1: np.ndarray, t0: np.ndarray
     z = np.concatenate([y, v])
     converged = False
     for _ in range(30):
-        g, jg = system.moore_spence(z, c)
-        g, jg = np.asarray(g, dtype=float).ravel(), np.asarray(jg, dtype=float)
+        g, jg = system.moore_spence_eval(z, c)
         try:
             dz = np.linalg.solve(jg, g)
         except np.linalg.LinAlgError:
@@ -257,6 +351,7 @@ def continuation(
     x0: Sequence[float] | np.ndarray,
     p0: float,
     *,
+    parameters: Sequence[float] | np.ndarray | None = None,
     direction: Literal[1, -1] = 1,
     step: float = 0.02,
     step_min: float = 1e-9,
@@ -278,11 +373,16 @@ def continuation(
     ----------
     F : casadi.Function
         ``F(x, p) -> r`` with ``x`` of shape (n, 1), scalar ``p``, ``r`` of
-        shape (n, 1).  Any SX or MX Function; Jacobians by casadi AD.
+        shape (n, 1), or ``F(x, p, a) -> r`` with a third input ``a`` held at
+        ``parameters``.  Any SX or MX Function; Jacobians by casadi AD.  Only
+        the first output is used.  What is derived from ``F`` is cached (see
+        the module docstring): pass the same Function again to reuse it.
     x0 : array_like
         Initial guess of the state at ``p0`` (corrected by Newton at fixed ``p0``).
     p0 : float
         Initial parameter.
+    parameters : array_like, optional
+        Values of the third input of ``F`` (required exactly when it has one).
     direction : {1, -1}
         Initial direction of ``p`` (if the initial tangent has no p-component,
         the sign of its first x-component).
@@ -327,7 +427,18 @@ def continuation(
     owner = "continuation"
     x0 = np.atleast_1d(finite_array(owner, "x0", x0)).ravel()
     n = x0.size
-    system = _System(F, n)
+    system = _system(F, n)
+    if system.n_parameters:
+        if parameters is None:
+            raise ValueError(f"continuation: F has a third input of {system.n_parameters} "
+                             "entries; pass parameters")
+        values = np.atleast_1d(finite_array(owner, "parameters", parameters)).ravel()
+        if values.size != system.n_parameters:
+            raise ValueError(f"continuation: parameters must have {system.n_parameters} "
+                             f"entries (the third input of F), got {values.size}")
+        system.set_parameters(values)
+    elif parameters is not None:
+        raise ValueError("continuation: parameters given but F has only two inputs (x, p)")
     p0 = real(owner, "p0", p0)
     step = real(owner, "step", step)
     step_min = real(owner, "step_min", step_min)
@@ -371,6 +482,22 @@ def continuation(
                 f"with lower <= upper, got {x_bounds!r}"
             )
 
+    system.busy = True
+    try:
+        return _follow(system, x0, float(p0), direction, step, step_min, step_max, max_steps,
+                       p_bounds, lo, hi, stability, tol, max_newton, max_angle, locate_folds,
+                       stop, progress)
+    finally:
+        system.busy = False
+
+
+def _follow(system: _System, x0: np.ndarray, p0: float, direction: int, step: float,
+            step_min: float, step_max: float, max_steps: int, p_bounds: tuple[float, float],
+            lo: np.ndarray, hi: np.ndarray, stability: Callable | None, tol: float,
+            max_newton: int, max_angle: float, locate_folds: bool, stop: Callable | None,
+            progress: bool | None) -> ContinuationResult:
+    """The continuation loop of :func:`continuation` (arguments validated)."""
+    n = system.n
     # correct the initial point at fixed p0
     y = np.concatenate([x0, [float(p0)]])
     e_p = np.zeros(n + 1)

@@ -30,7 +30,7 @@ from membrane.actuator.membrane import CircularMembrane
 from membrane.periodic import _inputs as inp
 from membrane.periodic.branch import _locate_pd, _pd_test
 from membrane.periodic.floquet import stroboscopic
-from membrane.periodic.harmonic import harmonic_system, scaled_function
+from membrane.periodic.harmonic import harmonic_system
 from membrane.periodic.orbit import floquet_multipliers, rest_equilibrium
 from membrane.periodic.waveform import Waveform
 
@@ -136,7 +136,7 @@ def _critical(membrane: CircularMembrane, phi_dc: float, omega: float, lam0: flo
     system = harmonic_system(membrane, wf.cos, wf.sin, harmonics, 1)
     q0 = np.array([omega, phi_dc, 0.0])
     root = math.sqrt(system.n)
-    fn = scaled_function(system, "ac", q0)
+    fn = system.family("ac")
     state: dict[str, Any] = {"g": 1.0, "x": None, "p": 0.0, "kind": "none"}
 
     def stop(z: np.ndarray, p: float) -> bool:
@@ -156,7 +156,7 @@ def _critical(membrane: CircularMembrane, phi_dc: float, omega: float, lam0: flo
 
     h = min(ac_max / 20, 0.02)  # in phi_ac and in RMS stretch
     top = min(membrane.max_stretch, 1e3) / root
-    path = continuation(fn, np.full(system.n, lam0 / root), 0.0, step=h, step_max=h,
+    path = continuation(fn, np.full(system.n, lam0 / root), 0.0, parameters=q0, step=h, step_max=h,
                         step_min=1e-9 * h, p_bounds=(-math.inf, ac_max), max_steps=4000,
                         stop=stop, progress=False, tol=1e-11,
                         x_bounds=([1e-3 / root] * system.n, [top] * system.n))

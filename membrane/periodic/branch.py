@@ -30,7 +30,6 @@ from membrane.periodic.doubling import switch_branch
 from membrane.periodic.harmonic import (
     HarmonicSystem,
     harmonic_system,
-    scaled_function,
     tail_error,
 )
 from membrane.periodic.orbit import (
@@ -338,7 +337,7 @@ def run_branch(membrane: CircularMembrane, waveform: Waveform, omega: float,
     q0 = np.array([omega, waveform.dc, waveform.ac])
     i_q = _INDEX[parameter]
     root = math.sqrt(system.n)
-    scaled = scaled_function(system, _Q[parameter], q0)
+    scaled = system.family(_Q[parameter])
     span = bounds[1] - bounds[0]
     h = span / points
     top = min(membrane.max_stretch, 1e3) / root
@@ -347,8 +346,9 @@ def run_branch(membrane: CircularMembrane, waveform: Waveform, omega: float,
     def halt(z: np.ndarray, pp: float) -> bool:
         return tail_error(root * z) > limit or (stop is not None and stop(root * z, pp))
 
-    path = continuation(scaled, start / root, p0, direction=direction, step=h, step_max=h,
-                        step_min=1e-9 * h, p_bounds=bounds, max_steps=max_steps or 20 * points,
+    path = continuation(scaled, start / root, p0, parameters=q0, direction=direction, step=h,
+                        step_max=h, step_min=1e-9 * h, p_bounds=bounds,
+                        max_steps=max_steps or 20 * points,
                         x_bounds=([1e-3 / root] * start.size, [top] * start.size),
                         stop=halt, progress=False, tol=1e-11)
     if path.reason == "stop" and tail_error(root * path.x[-1]) > limit:

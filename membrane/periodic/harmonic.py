@@ -155,6 +155,39 @@ class HarmonicSystem:
         a = ca.jacobian(membrane.ode(x, u), x)
         #: ``ode_jacobian(x, phi) -> df/dx`` of the first-order system (for Hill's method).
         self.ode_jacobian = ca.Function("ode_jacobian", [x, u], [a]).map(n)
+        self._families: dict[str, ca.Function] = {}
+
+    def family(self, parameter: str) -> ca.Function:
+        """``F(z, p, q) = r(sqrt(N) z, q with entry parameter = p)``, built once per parameter.
+
+        The scaled residual of :func:`scaled_function` with the fixed parameters
+        ``q = [omega, dc, ac]`` as a third input (the free entry of ``q`` is
+        ignored), for ``continuation(F, ..., parameters=q)``: one Function, and
+        so one cached continuation system, serves every run of this
+        discretisation along ``parameter``.
+
+        Parameters
+        ----------
+        parameter : {"omega", "dc", "ac"}
+            The free parameter p.
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> hs = harmonic_system(m.CircularMembrane(m.NeoHookean(), chi=1.0), (1.0,), (), 4, 1)
+        >>> hs.family("ac") is hs.family("ac"), hs.family("ac").n_in()
+        (True, 3)
+        """
+        fn = self._families.get(parameter)
+        if fn is None:
+            i = PARAMETERS.index(parameter)
+            z, p = ca.SX.sym("z", self.n), ca.SX.sym("p")
+            qq = [self._q[k] if k != i else p for k in range(3)]
+            r = ca.substitute(self._res, ca.vertcat(self._lam, self._q),
+                              ca.vertcat(math.sqrt(self.n) * z, *qq))
+            fn = self._families[parameter] = ca.Function(f"hb_family_{parameter}",
+                                                         [z, p, self._q], [r])
+        return fn
 
     def continuation_function(self, parameter: str, q: np.ndarray) -> ca.Function:
         """``F(lam, p)``: the residual with one entry of ``q`` as the free parameter.

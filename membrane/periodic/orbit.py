@@ -26,7 +26,6 @@ from membrane.periodic.harmonic import (
     HarmonicSystem,
     harmonic_system,
     resample,
-    scaled_function,
     tail_error,
 )
 from membrane.periodic.waveform import Waveform
@@ -353,9 +352,10 @@ def _homotopy(owner: str, system: HarmonicSystem, waveform: Waveform, omega: flo
     """Continuation in the AC level from rest (ac = 0) to ``waveform.ac``."""
     target = waveform.ac
     root = math.sqrt(system.n)
-    fn = scaled_function(system, "ac", np.array([omega, waveform.dc, 0.0]))
+    fn = system.family("ac")
     h = min(0.25 * target, 0.02)
-    path = continuation(fn, np.full(system.n, lam0 / root), 0.0, step=h, step_max=h,
+    path = continuation(fn, np.full(system.n, lam0 / root), 0.0,
+                        parameters=[omega, waveform.dc, 0.0], step=h, step_max=h,
                         p_bounds=(-math.inf, target), max_steps=2000, locate_folds=False,
                         progress=False, stop=lambda z, p: bool(np.any(root * z <= 0)))
     if path.reason != "p_bounds":
