@@ -352,6 +352,7 @@ def continuation(
     p0: float,
     *,
     parameters: Sequence[float] | np.ndarray | None = None,
+    tangent: Sequence[float] | np.ndarray | None = None,
     direction: Literal[1, -1] = 1,
     step: float = 0.02,
     step_min: float = 1e-9,
@@ -383,6 +384,9 @@ def continuation(
         Initial parameter.
     parameters : array_like, optional
         Values of the third input of ``F`` (required exactly when it has one).
+    tangent : array_like, optional
+        A vector ``(dx, dp)`` of n + 1 entries; the first tangent is oriented
+        along it instead of by ``direction`` (to resume a run, e.g. at a fold).
     direction : {1, -1}
         Initial direction of ``p`` (if the initial tangent has no p-component,
         the sign of its first x-component).
@@ -440,6 +444,11 @@ def continuation(
     elif parameters is not None:
         raise ValueError("continuation: parameters given but F has only two inputs (x, p)")
     p0 = real(owner, "p0", p0)
+    if tangent is not None:
+        tangent = np.atleast_1d(finite_array(owner, "tangent", tangent)).ravel()
+        if tangent.size != n + 1 or not np.any(tangent):
+            raise ValueError(f"continuation: tangent must be a nonzero vector of {n + 1} "
+                             f"entries (dx, dp), got {tangent.size} entries")
     step = real(owner, "step", step)
     step_min = real(owner, "step_min", step_min)
     step_max = real(owner, "step_max", step_max)
@@ -484,14 +493,15 @@ def continuation(
 
     system.busy = True
     try:
-        return _follow(system, x0, float(p0), direction, step, step_min, step_max, max_steps,
-                       p_bounds, lo, hi, stability, tol, max_newton, max_angle, locate_folds,
-                       stop, progress)
+        return _follow(system, x0, float(p0), tangent, direction, step, step_min, step_max,
+                       max_steps, p_bounds, lo, hi, stability, tol, max_newton, max_angle,
+                       locate_folds, stop, progress)
     finally:
         system.busy = False
 
 
-def _follow(system: _System, x0: np.ndarray, p0: float, direction: int, step: float,
+def _follow(system: _System, x0: np.ndarray, p0: float, orient: np.ndarray | None,
+            direction: int, step: float,
             step_min: float, step_max: float, max_steps: int, p_bounds: tuple[float, float],
             lo: np.ndarray, hi: np.ndarray, stability: Callable | None, tol: float,
             max_newton: int, max_angle: float, locate_folds: bool, stop: Callable | None,
@@ -509,6 +519,8 @@ def _follow(system: _System, x0: np.ndarray, p0: float, direction: int, step: fl
     t = _null_tangent(system.eval(y)[1])
     sign = t[-1] if abs(t[-1]) > 1e-12 else t[0]
     t = t * (direction * np.sign(sign) if sign != 0 else 1.0)
+    if orient is not None and t @ orient < 0:
+        t = -t
 
     ys, ts = [y], [t]
     folds: list[ContinuationFold] = []

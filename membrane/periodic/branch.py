@@ -23,15 +23,11 @@ from typing import Any, Literal
 import numpy as np
 
 from membrane._checks import integer
-from membrane.actuator.continuation import continuation
 from membrane.actuator.membrane import CircularMembrane
 from membrane.periodic import _inputs as inp
+from membrane.periodic.adaptive import LIMIT, BranchStopWarning, stop_message, trace
 from membrane.periodic.doubling import switch_branch
-from membrane.periodic.harmonic import (
-    HarmonicSystem,
-    harmonic_system,
-    tail_error,
-)
+from membrane.periodic.harmonic import HarmonicSystem, harmonic_system, resample, tail_error
 from membrane.periodic.orbit import (
     FLOQUET_METHODS,
     STABILITY_TOL,
@@ -115,6 +111,9 @@ class ResponseBranch:
         Period-doubling points, in path order.
     reason : str
         Why the continuation stopped.
+    harmonics : numpy.ndarray
+        Harmonics H of each point (int, shape (m,)); ``samples`` hold every
+        point at the largest H used (exact upsampling).
 
     Examples
     --------
@@ -136,6 +135,7 @@ class ResponseBranch:
     folds: tuple[BranchPoint, ...]
     period_doublings: tuple[BranchPoint, ...]
     reason: str
+    harmonics: np.ndarray
 
     def _column(self, name: str) -> np.ndarray:
         if self.parameter == name:
@@ -186,7 +186,13 @@ class ResponseBranch:
     @property
     def error(self) -> np.ndarray:
         """Truncation error estimate at each point."""
-        return np.array([tail_error(s) for s in self.samples])
+        return np.array([tail_error(self._own(i)) for i in range(self.n_points)])
+
+    def _own(self, index: int) -> np.ndarray:
+        """Samples of point ``index`` at its own H (exact: the stored ones are upsampled)."""
+        n = 2 * int(self.harmonics[index]) + 1
+        s = self.samples[index]
+        return s.copy() if s.size == n else resample(s, n)
 
     @property
     def n_points(self) -> int:
@@ -215,8 +221,8 @@ class ResponseBranch:
                              f"{index}")
         wf = self.waveform.scaled(dc=float(self.phi_dc[index]), ac=float(self.phi_ac[index]))
         return PeriodicOrbit(self.membrane, wf, float(self.omega[index]), self.multiple,
-                             self.samples[index].copy(), self.multipliers[index].copy(),
-                             tail_error(self.samples[index]), math.nan)
+                             self._own(index), self.multipliers[index].copy(),
+                             tail_error(self._own(index)), math.nan)
 
     def period_doubled(self, point: BranchPoint | None = None, *, points: int = 100,
                        floquet: FloquetMethod = "magnus") -> ResponseBranch:
@@ -330,59 +336,73 @@ def _locate_pd(system: HarmonicSystem, waveform: Waveform, q0: np.ndarray, i_q: 
 def run_branch(membrane: CircularMembrane, waveform: Waveform, omega: float,
                parameter: Parameter, start: np.ndarray, p0: float, bounds: tuple[float, float],
                direction: int, points: int, floquet: FloquetMethod, multiple: int,
-               stop: Any = None, max_steps: int | None = None) -> ResponseBranch:
-    """Continuation of the harmonic-balance orbits and stability of every point."""
-    harmonics = (start.size - 1) // 2
-    system = harmonic_system(membrane, waveform.cos, waveform.sin, harmonics, multiple)
+               stop: Any = None, max_steps: int | None = None, tol: float = 1e-6,
+               max_harmonics: int | None = None) -> ResponseBranch:
+    """Continuation of the harmonic-balance orbits and stability of every point.
+
+    H adapts between the start's H and ``max_harmonics`` (see
+    :mod:`membrane.periodic.adaptive`); the samples are stored at the largest
+    H used (exact upsampling) and ``harmonics`` records the H of each point.
+    """
     q0 = np.array([omega, waveform.dc, waveform.ac])
     i_q = _INDEX[parameter]
-    root = math.sqrt(system.n)
-    scaled = system.family(_Q[parameter])
-    span = bounds[1] - bounds[0]
-    h = span / points
-    top = min(membrane.max_stretch, 1e3) / root
-    limit = 1e-4  # truncation error at which the branch stops (harmonics too few)
-
-    def halt(z: np.ndarray, pp: float) -> bool:
-        return tail_error(root * z) > limit or (stop is not None and stop(root * z, pp))
-
-    path = continuation(scaled, start / root, p0, parameters=q0, direction=direction, step=h,
-                        step_max=h, step_min=1e-9 * h, p_bounds=bounds,
-                        max_steps=max_steps or 20 * points,
-                        x_bounds=([1e-3 / root] * start.size, [top] * start.size),
-                        stop=halt, progress=False, tol=1e-11)
-    if path.reason == "stop" and tail_error(root * path.x[-1]) > limit:
+    run = trace(membrane, waveform, omega, _Q[parameter], start, p0, bounds, direction, points,
+                multiple, stop, max_steps, tol, max_harmonics)
+    values = np.array(run.values)
+    hs = np.array(run.harmonics, dtype=int)
+    last = float(values[-1])
+    if run.reason == "limit":
         warnings.warn(
-            f"branch stopped at {parameter}={path.p[-1]:.6g}: truncation error estimate "
-            f"{tail_error(root * path.x[-1]):.1e} > {limit:.0e}; increase harmonics (now "
-            f"{harmonics})", PeriodicAccuracyWarning, stacklevel=3)
-    path_x = root * path.x
-    rho = np.empty((path.n_points, 2), dtype=complex)
-    for i, (x, pp) in enumerate(zip(path_x, path.p, strict=True)):
+            f"branch stopped at {parameter}={last:.6g}: truncation error estimate "
+            f"{tail_error(run.samples[-1]):.1e} > {LIMIT:.0e}; increase harmonics (now "
+            f"{hs[-1]}{'' if max_harmonics else ', fixed'}; max_harmonics raises them on the "
+            "way)", PeriodicAccuracyWarning, stacklevel=3)
+    elif run.reason not in ("p_bounds", "stop"):
+        warnings.warn(stop_message(membrane, waveform, parameter, last, run.reason),
+                      BranchStopWarning, stacklevel=3)
+    rho = np.empty((values.size, 2), dtype=complex)
+    fixed = parameter == "omega"
+    for i, (x, pp, h) in enumerate(zip(run.samples, values, hs, strict=True)):
         q = q0.copy()
         q[i_q] = pp
-        rho[i] = floquet_multipliers(system, waveform.scaled(dc=q[1], ac=q[2]), x, q,
-                                     floquet)[0]
-    folds = tuple(BranchPoint("fold", f.p, f.index, root * f.x, 0.5 * float(np.subtract(
-        *extrema(root * f.x)[::-1])), f.converged) for f in path.folds)
+        system = harmonic_system(membrane, waveform.cos, waveform.sin, int(h), multiple)
+        wf = waveform if fixed else waveform.scaled(dc=q[1], ac=q[2])
+        rho[i] = floquet_multipliers(system, wf, x, q, floquet)[0]
+    n_max = 2 * int(hs.max()) + 1
+    samples = np.array([x if x.size == n_max else resample(x, n_max) for x in run.samples])
+    folds = []
+    for f, offset in run.folds:
+        x = math.sqrt(f.x.size) * f.x
+        lo, hi = extrema(x)
+        folds.append(BranchPoint("fold", f.p, f.index + offset, x, 0.5 * (hi - lo),
+                                 f.converged))
     g = np.array([_pd_test(r) for r in rho])
     pds = []
     for i in np.flatnonzero(g[:-1] * g[1:] < 0):
         # a fold (rho = +1) changes the sign of (1 + rho) only through rho = -1: skip folds
         if np.any(np.real(rho[i:i + 2]) < 0):
-            y0 = np.concatenate([path_x[i], [path.p[i]]])
-            y1 = np.concatenate([path_x[i + 1], [path.p[i + 1]]])
+            h = int(hs[i + 1])
+            system = harmonic_system(membrane, waveform.cos, waveform.sin, h, multiple)
+            x0 = run.samples[i] if hs[i] == h else resample(run.samples[i], system.n)
+            y0 = np.concatenate([x0, [values[i]]])
+            y1 = np.concatenate([run.samples[i + 1], [values[i + 1]]])
             lam, p, ok = _locate_pd(system, waveform, q0, i_q, y0, y1, g[i], g[i + 1], floquet)
             lo, hi = extrema(lam)
             pds.append(BranchPoint("period-doubling", p, int(i), lam, 0.5 * (hi - lo), ok))
-    base = waveform
-    return ResponseBranch(membrane, base, float(omega), parameter, path.p.copy(), path_x,
-                          rho, multiple, folds, tuple(pds), path.reason)
+    return ResponseBranch(membrane, waveform, float(omega), parameter, values, samples, rho,
+                          multiple, tuple(folds), tuple(pds), run.reason, hs)
+
+
+def _cap(owner: str, harmonics: int, max_harmonics: int | None) -> int:
+    if max_harmonics is None:
+        return 3 * harmonics
+    return integer(owner, "max_harmonics", max_harmonics, minimum=harmonics)
 
 
 def continue_orbit(orbit: PeriodicOrbit, parameter: Parameter, bounds: tuple[Any, Any], *,
                    direction: Literal[1, -1] = 1, points: int = 200,
-                   floquet: FloquetMethod = "magnus") -> ResponseBranch:
+                   floquet: FloquetMethod = "magnus", tol: float = 1e-6,
+                   max_harmonics: int | None = None) -> ResponseBranch:
     """Follow the orbits through ``orbit`` along Omega, phi_ac or phi_dc.
 
     Parameters
@@ -399,6 +419,11 @@ def continue_orbit(orbit: PeriodicOrbit, parameter: Parameter, bounds: tuple[Any
         Largest step ``(high - low) / points`` (so >= ``points`` points across).
     floquet : {"magnus", "hill", "monodromy"}
         Multipliers of each point.
+    tol : float
+        Truncation error tolerance of the adaptive harmonics (as in
+        :func:`frequency_response`).
+    max_harmonics : int, optional
+        Cap of H (default three times the orbit's H).
 
     Returns
     -------
@@ -430,9 +455,12 @@ def continue_orbit(orbit: PeriodicOrbit, parameter: Parameter, bounds: tuple[Any
     if not bounds[0] <= p0 <= bounds[1]:
         raise ValueError(f"{owner}: the orbit's {parameter}={p0:.6g} is outside bounds "
                          f"{bounds}")
+    tol = inp.tolerance_arg(owner, tol)
+    cap = _cap(owner, orbit.harmonics, max_harmonics)
     with inp.single_thread():
         return run_branch(orbit.membrane, orbit.waveform, orbit.omega, parameter,
-                          orbit.samples, p0, bounds, direction, points, floquet, orbit.multiple)
+                          orbit.samples, p0, bounds, direction, points, floquet, orbit.multiple,
+                          tol=tol, max_harmonics=cap)
 
 
 def frequency_response(
@@ -446,6 +474,7 @@ def frequency_response(
     points: int = 200,
     floquet: FloquetMethod = "magnus",
     tol: float = 1e-6,
+    max_harmonics: int | None = None,
 ) -> ResponseBranch:
     """Frequency-response curve from ``omega[0]`` to ``omega[1]``, through every fold.
 
@@ -460,13 +489,20 @@ def frequency_response(
     waveform : Waveform, optional
         Voltage shape (default ``cos``).
     harmonics : int
-        Harmonics H.
+        Harmonics H at the start (and the least H used).
     points : int
         The largest arclength step is ``(high - low) / points`` (>= 10).
     floquet : {"magnus", "hill", "monodromy"}
         Multipliers of each point (default: the Magnus monodromy along the orbit).
     tol : float
-        Truncation error tolerance of the start orbit (warning above).
+        Truncation error tolerance: a warning at the start orbit above it; on the
+        branch H is raised by 1.5x (up to ``max_harmonics``) where the error
+        estimate exceeds it, and lowered again where ``tol / 100`` is met with
+        fewer (see :mod:`membrane.periodic.adaptive`).
+    max_harmonics : int, optional
+        Cap of H on the branch (default ``3 * harmonics``; ``harmonics`` keeps H
+        fixed).  At the cap the branch stops with a ``PeriodicAccuracyWarning``
+        where the error estimate exceeds 1e-4.
 
     Returns
     -------
@@ -477,8 +513,10 @@ def frequency_response(
     >>> import membrane as m
     >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0, damping=0.02)
     >>> frc = m.frequency_response(mem, 0.2, 0.005, omega=(2.5, 2.9), harmonics=8, points=40)
-    >>> [round(f.value, 4) for f in frc.folds]
-    [2.7065, 2.6719]
+    >>> [round(f.value, 4) for f in frc.folds]  # H raised from 8 to 12 near the folds
+    [2.7064, 2.6719]
+    >>> sorted(set(frc.harmonics.tolist()))
+    [8, 12]
     """
     owner = "frequency_response"
     membrane = inp.membrane_arg(owner, membrane)
@@ -489,5 +527,7 @@ def frequency_response(
     with inp.single_thread():
         start = periodic_orbit(membrane, phi_dc, phi_ac, low, waveform=waveform,
                                harmonics=harmonics, floquet=floquet, tol=tol)
+        cap = _cap(owner, start.harmonics, max_harmonics)
         return run_branch(membrane, start.waveform, low, "omega", start.samples, low,
-                          (low, high), 1, points, floquet, 1)
+                          (low, high), 1, points, floquet, 1, tol=float(tol),
+                          max_harmonics=cap)

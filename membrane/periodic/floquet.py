@@ -25,6 +25,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from membrane._fastcall import fast
 from membrane.actuator.membrane import CircularMembrane
 from membrane.periodic.harmonic import HarmonicSystem
 
@@ -268,7 +269,7 @@ def magnus_monodromy(system: HarmonicSystem, waveform_shape: Any, lam: np.ndarra
     rate_s = w * np.real(e @ (1j * k * c))
     phi_s = q[1] + q[2] * np.asarray(waveform_shape.shape(system.multiple * s), dtype=float)
     fn = _mapped_jacobian(system, 2 * m)
-    a = np.asarray(fn(np.vstack([lam_s, rate_s]), phi_s.reshape(1, -1)), dtype=float)
+    a = fast(fn)(np.vstack([lam_s, rate_s]), phi_s)[0]  # buffer call: no DM conversions
     a = a.reshape(2, 2 * m, 2).transpose(1, 0, 2) / w  # d/ds = A / w
     a1, a2 = a[0::2], a[1::2]
     comm = a2 @ a1 - a1 @ a2

@@ -44,7 +44,7 @@ def test_a_fold_of_cycles_has_a_multiplier_one(s_curve, which):
     from membrane.periodic.harmonic import harmonic_system
 
     f = s_curve.folds[which]
-    hs = harmonic_system(MEM2, (1.0,), (), 12, 1)
+    hs = harmonic_system(MEM2, (1.0,), (), (f.samples.size - 1) // 2, 1)  # the fold's own H
     rho = np.linalg.eigvals(magnus_monodromy(hs, m.Waveform(0.2, 0.005), f.samples,
                                              np.array([f.value, 0.2, 0.005])))
     assert np.min(np.abs(rho - 1)) < 1e-4  # the discrete fold, H = 12 (error ~1e-6)
