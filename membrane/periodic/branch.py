@@ -513,10 +513,10 @@ def frequency_response(
     >>> import membrane as m
     >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0, damping=0.02)
     >>> frc = m.frequency_response(mem, 0.2, 0.005, omega=(2.5, 2.9), harmonics=8, points=40)
-    >>> [round(f.value, 4) for f in frc.folds]  # H raised from 8 to 12 near the folds
+    >>> [round(f.value, 4) for f in frc.folds]  # H raised from 8 to 18 near the folds
     [2.7064, 2.6719]
     >>> sorted(set(frc.harmonics.tolist()))
-    [8, 12]
+    [8, 12, 18]
     """
     owner = "frequency_response"
     membrane = inp.membrane_arg(owner, membrane)
