@@ -385,8 +385,11 @@ def continuation(
     parameters : array_like, optional
         Values of the third input of ``F`` (required exactly when it has one).
     tangent : array_like, optional
-        A vector ``(dx, dp)`` of n + 1 entries; the first tangent is oriented
-        along it instead of by ``direction`` (to resume a run, e.g. at a fold).
+        A vector ``(dx, dp)`` of n + 1 entries (an estimate of the tangent): the
+        start is corrected on the hyperplane through ``(x0, p0)`` normal to it
+        instead of at fixed ``p0`` (well conditioned where ``F_x`` is singular or
+        nearly so, at a fold or near a bifurcation), and the first tangent is
+        oriented along it instead of by ``direction`` (to resume a run).
     direction : {1, -1}
         Initial direction of ``p`` (if the initial tangent has no p-component,
         the sign of its first x-component).
@@ -510,9 +513,12 @@ def _follow(system: _System, x0: np.ndarray, p0: float, orient: np.ndarray | Non
     n = system.n
     # correct the initial point at fixed p0
     y = np.concatenate([x0, [float(p0)]])
-    e_p = np.zeros(n + 1)
-    e_p[-1] = 1.0
-    y_c, _ = _newton(system, y, e_p, y, tol, 4 * max_newton)
+    if orient is None:
+        row = np.zeros(n + 1)
+        row[-1] = 1.0
+    else:
+        row = _unit(orient)
+    y_c, _ = _newton(system, y, row, y, tol, 4 * max_newton)
     if y_c is None:
         raise ValueError(f"continuation: Newton did not converge at p0={p0} from x0={x0}")
     y = y_c

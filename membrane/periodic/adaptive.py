@@ -86,7 +86,9 @@ def stop_message(membrane: CircularMembrane, waveform: Waveform, name: str, valu
              "step_min": "the step fell below its minimum",
              "max_steps": "it used all its steps",
              "x_bounds": "the stretch left its range",
-             "harmonics": "Newton failed after changing the harmonics"}.get(reason, reason)
+             "harmonics": "Newton failed after changing the harmonics",
+             "limit": f"the truncation error exceeded {LIMIT:.0e} at the cap of H"
+             }.get(reason, reason)
     text = f"branch stopped at {name}={value:.6g} before the end of its range: {cause}"
     if membrane.damping == 0:
         text += ("; the membrane is undamped (damping = 0), and at an undamped resonance the "
@@ -99,8 +101,10 @@ def stop_message(membrane: CircularMembrane, waveform: Waveform, name: str, valu
                 w0 = math.nan
             if math.isfinite(w0):
                 k = max(1, round(w0 / value))
-                text += (f" (here k Omega = {k * value:.4g} near the natural frequency "
-                         f"omega0 = {w0:.4g}, k = {k})")
+                kind = "the primary resonance" if k == 1 else f"the superharmonic resonance " \
+                    f"of order {k}"
+                text += (f" (here {kind}: {k} Omega = {k * value:.4g}, natural frequency "
+                         f"omega0 = {w0:.4g}, shifted by the nonlinearity)")
         text += "; give the membrane damping > 0 (e.g. damping=0.02)"
     return text
 
@@ -108,7 +112,7 @@ def stop_message(membrane: CircularMembrane, waveform: Waveform, name: str, valu
 def trace(membrane: CircularMembrane, waveform: Waveform, omega: float, name: str,
           start: np.ndarray, p0: float, bounds: tuple[float, float], direction: int,
           points: int, multiple: int, stop: Any, max_steps: int | None, tol: float,
-          max_harmonics: int | None) -> Trace:
+          max_harmonics: int | None, tangent: np.ndarray | None = None) -> Trace:
     """Follow the branch from ``start`` (see the module docstring)."""
     i_q = PARAMETERS.index(name)
     q0 = np.array([omega, waveform.dc, waveform.ac], dtype=float)
@@ -116,7 +120,7 @@ def trace(membrane: CircularMembrane, waveform: Waveform, omega: float, name: st
     cap = max(h_start, max_harmonics or h_start)
     step = (bounds[1] - bounds[0]) / points
     budget = max_steps or 20 * points
-    harmonics, lam, p, orient = h_start, np.asarray(start, dtype=float), p0, None
+    harmonics, lam, p, orient = h_start, np.asarray(start, dtype=float), p0, tangent
     out = Trace()
     for _ in range(_MAX_SEGMENTS):
         system = harmonic_system(membrane, waveform.cos, waveform.sin, harmonics, multiple)

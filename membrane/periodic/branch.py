@@ -337,27 +337,30 @@ def run_branch(membrane: CircularMembrane, waveform: Waveform, omega: float,
                parameter: Parameter, start: np.ndarray, p0: float, bounds: tuple[float, float],
                direction: int, points: int, floquet: FloquetMethod, multiple: int,
                stop: Any = None, max_steps: int | None = None, tol: float = 1e-6,
-               max_harmonics: int | None = None) -> ResponseBranch:
+               max_harmonics: int | None = None,
+               tangent: np.ndarray | None = None) -> ResponseBranch:
     """Continuation of the harmonic-balance orbits and stability of every point.
 
     H adapts between the start's H and ``max_harmonics`` (see
     :mod:`membrane.periodic.adaptive`); the samples are stored at the largest
     H used (exact upsampling) and ``harmonics`` records the H of each point.
+    ``tangent`` (in the scaled unknowns ``lam / sqrt(N)``, then the parameter)
+    orients the start and corrects it on the normal hyperplane.
     """
     q0 = np.array([omega, waveform.dc, waveform.ac])
     i_q = _INDEX[parameter]
     run = trace(membrane, waveform, omega, _Q[parameter], start, p0, bounds, direction, points,
-                multiple, stop, max_steps, tol, max_harmonics)
+                multiple, stop, max_steps, tol, max_harmonics, tangent)
     values = np.array(run.values)
     hs = np.array(run.harmonics, dtype=int)
     last = float(values[-1])
     if run.reason == "limit":
         warnings.warn(
             f"branch stopped at {parameter}={last:.6g}: truncation error estimate "
-            f"{tail_error(run.samples[-1]):.1e} > {LIMIT:.0e}; increase harmonics (now "
-            f"{hs[-1]}{'' if max_harmonics else ', fixed'}; max_harmonics raises them on the "
-            "way)", PeriodicAccuracyWarning, stacklevel=3)
-    elif run.reason not in ("p_bounds", "stop"):
+            f"{tail_error(run.samples[-1]):.1e} > {LIMIT:.0e} with H = {hs[-1]}, the cap "
+            "max_harmonics: raise max_harmonics", PeriodicAccuracyWarning, stacklevel=3)
+    if run.reason not in ("p_bounds", "stop", "limit") or (
+            run.reason == "limit" and membrane.damping == 0):
         warnings.warn(stop_message(membrane, waveform, parameter, last, run.reason),
                       BranchStopWarning, stacklevel=3)
     rho = np.empty((values.size, 2), dtype=complex)

@@ -82,20 +82,23 @@ def switch_branch(branch, point, points: int, floquet: str, run_branch, index: d
     r = fn(x, p)
     jf = ca.Function("augmented", [x, p], [r, ca.jacobian(r, ca.vertcat(x, p))])
     lo, hi = float(branch.values.min()), float(branch.values.max())
-    for eps in (0.3 * scale, 0.1 * scale, 0.03 * scale):
-        y = _constrained(jf, v, lam_star, eps * np.sqrt(n), point.value)
+    for eps in (0.3, 0.1, 0.03, 0.01, 0.003):
+        y = _constrained(jf, v, lam_star, eps * scale * np.sqrt(n), point.value)
         if y is None or _antiperiodic_part(y[:-1]) < 1e-6:
             continue
-        direction = 1 if y[-1] >= point.value else -1
         floor = 1e-3 * _antiperiodic_part(y[:-1])
 
         def back_on_primary(x: np.ndarray, p: float, floor: float = floor) -> bool:
             return _antiperiodic_part(x) < floor
 
+        # near the point F_x is nearly singular on the new branch too (its tangent is
+        # nearly v): start on the hyperplane normal to (v, 0), oriented away from the
+        # primary branch (increasing v . (lam - lam*))
         try:
             return run_branch(mem, wf, branch.base_omega if branch.parameter != "omega"
                               else float(y[-1]), branch.parameter, y[:-1], float(y[-1]),
-                              (lo, hi), direction, points, floquet, 2, stop=back_on_primary)
+                              (lo, hi), 1, points, floquet, 2, stop=back_on_primary,
+                              max_harmonics=3 * sys2.harmonics, tangent=np.append(v, 0.0))
         except ValueError:
             continue
     raise ValueError(f"period_doubled: no period-doubled orbit found near "
