@@ -77,6 +77,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--grid", type=int, default=40, help="Omega values of each sweep")
     args = parser.parse_args(argv)
     m.frequency_response(MEM, DC, AC, omega=(LOW, LOW + 0.01), harmonics=12, points=10)  # warm
+    # first curve: the fold derivatives (and the systems at the raised H) are built on the way;
+    # the second reuses them from the continuation cache (membrane.actuator.continuation)
+    frc, t_first, c_first = harmonic_balance(args.points)
     frc, t_hb, c_hb = harmonic_balance(args.points)
     grid = np.linspace(LOW, HIGH, args.grid)
     up, t_up, c_up, n_up = brute_force(grid)
@@ -85,11 +88,13 @@ def main(argv: list[str] | None = None) -> int:
     t_bf, c_bf = t_up + t_down, c_up + c_down
     print(f"harmonic balance: {frc.n_points} points, {len(frc.folds)} folds at Omega = "
           + ", ".join(f"{f.value:.5f}" for f in frc.folds)
-          + f", {int(frc.stable.sum())} stable / {int((~frc.stable).sum())} unstable: "
-          f"{t_hb:.2f} s wall, {c_hb:.2f} s CPU")
+          + f", {int(frc.stable.sum())} stable / {int((~frc.stable).sum())} unstable, H "
+          f"{frc.harmonics.min()}..{frc.harmonics.max()}: first curve {t_first:.2f} s wall, "
+          f"{c_first:.2f} s CPU; repeated {t_hb:.2f} s wall, {c_hb:.2f} s CPU")
     print(f"brute force: up {n_up} + down {n_down} periods over 2 x {grid.size} Omega: "
           f"{t_bf:.2f} s wall, {c_bf:.2f} s CPU")
-    print(f"ratio brute force / harmonic balance: {t_bf / t_hb:.0f}x wall, {c_bf / c_hb:.0f}x "
+    print(f"ratio brute force / harmonic balance, first curve: {t_bf / t_first:.0f}x wall, "
+          f"{c_bf / c_first:.0f}x CPU; repeated: {t_bf / t_hb:.0f}x wall, {c_bf / c_hb:.0f}x "
           f"CPU (per curve point: {c_bf / (2 * grid.size) / (c_hb / frc.n_points):.0f}x CPU)")
     # the sweeps land on the stable branches of the curve
     worst = 0.0

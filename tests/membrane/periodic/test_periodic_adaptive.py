@@ -187,3 +187,51 @@ def test_period_doubling_switch_at_a_small_tongue():
         q = np.array([sub.omega[i], 0.2, 0.05])
         _, defect = monodromy(system, (1.0,), (), orb.samples, q)
         assert defect < 1e-6
+
+
+def _csv_rows(argv):
+    import io
+
+    from membrane.cli.app import main
+
+    out = io.StringIO()
+    assert main(["frequency-response", "--physical", "vhb4910", "--prestretch", "2",
+                 "--damping", "0.05", "--harmonics", "6", "--csv", *argv], out=out) == 0
+    lines = [line.split(",") for line in out.getvalue().splitlines()]
+    head = lines[0]
+    return [dict(zip(head, row, strict=True)) for row in lines[1:] if row[0] == "orbit"]
+
+
+def test_cli_takes_hz_and_kv_with_physical_scales():
+    from membrane.cli.app import build_parser
+    from membrane.cli.common import membrane_from_args
+
+    args = build_parser().parse_args(["frequency-response", "--physical", "vhb4910",
+                                      "--prestretch", "2", "--phi-dc", "0", "--phi-ac", "0"])
+    sc = membrane_from_args(args).scales
+    w = 2 * math.pi * sc.time  # Omega per Hz
+    si = _csv_rows(["--dc-kv", "2", "--ac-kv", "0.05", "--frequency-hz", "150:170:1"])
+    nd = _csv_rows(["--phi-dc", repr(2e3 / sc.voltage), "--phi-ac", repr(50 / sc.voltage),
+                    "--omega", f"{150 * w!r}:{170 * w!r}:{w!r}"])
+    assert abs(len(si) - len(nd)) <= 1 and len(si) > 20  # STOP - START over STEP rounds
+    assert float(si[0]["frequency_hz"]) == pytest.approx(150, rel=1e-12)
+    assert float(si[-1]["frequency_hz"]) >= 170
+    om_si, om_nd = (np.array([float(r["omega"]) for r in rows]) for rows in (si, nd))
+    amp_si, amp_nd = (np.array([float(r["amplitude"]) for r in rows]) for rows in (si, nd))
+    assert om_si[0] == pytest.approx(150 * w, rel=1e-10)  # CSV: 12 digits
+    inside = om_si <= om_nd[-1]
+    np.testing.assert_allclose(amp_si[inside], np.interp(om_si[inside], om_nd, amp_nd),
+                               rtol=1e-4)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--chi", "1", "--damping", "0.05", "--dc-kv", "1", "--phi-ac", "0.01"],
+     "--dc-kv need --physical"),
+    (["--chi", "1", "--damping", "0.05", "--phi-dc", "0.2", "--phi-ac", "0.01",
+      "--frequency-hz", "1:2:0.1"], "--frequency-hz need --physical"),
+])
+def test_cli_si_flags_without_scales(argv, message, capsys):
+    from membrane.cli.app import main
+
+    assert main(["frequency-response", *argv]) != 0
+    assert message in capsys.readouterr().err
