@@ -46,13 +46,29 @@ def primary(out: pathlib.Path) -> dict:
     curves = [m.frequency_response(mem, PHI_DC, ac, omega=(2.2, 3.0), harmonics=16,
                                    points=200) for ac in levels]
     bb = m.backbone(mem, PHI_DC, amplitudes=np.linspace(0.005, 0.6, 40))
-    fig, ax = plt.subplots(figsize=(7.0, 4.8))
-    branch_plot(curves, ax=ax, labels=[rf"$\phi_{{ac}}$ = {a}" for a in levels])
+    fig, (ax, full) = plt.subplots(1, 2, figsize=(12.0, 4.8))
+    labels = [rf"$\phi_{{ac}}$ = {a}" for a in levels]
+    branch_plot(curves, ax=ax, labels=labels)
     ax.plot(bb.frequency, bb.amplitude, "k:", lw=1.2, label="backbone (free vibration)")
     ax.axvline(w0, color="0.6", lw=0.8, ls=(0, (1, 3)), label=r"linear $\omega_0$")
     ax.set_ylim(0, 0.7)
     ax.set_title(rf"primary resonance, Gent, $\chi$ = 1, $\phi_{{dc}}$ = {PHI_DC}, c = 0.02")
     ax.legend(fontsize=7, ncol=2)
+    # the whole phi_ac = 0.01 curve: H adapts (16 .. 48) past its fold onto the cross-well
+    # (snap-through) orbits; the H used is drawn on a second axis
+    big = curves[-1]
+    branch_plot([big], ax=full, labels=[labels[-1]])
+    twin = full.twinx()
+    twin.plot(big.omega, big.harmonics, color="0.45", lw=0.9, ls=(0, (4, 2, 1, 2)),
+              label="harmonics H used (right axis)")
+    twin.set_ylabel("harmonics H (-)")
+    twin.set_ylim(0, 1.1 * big.harmonics.max())
+    full.set_title(rf"$\phi_{{ac}}$ = 0.01, whole branch (adaptive H, up to "
+                   rf"{big.harmonics.max()})")
+    lines = full.get_legend_handles_labels()
+    extra = twin.get_legend_handles_labels()
+    full.legend(lines[0] + extra[0], lines[1] + extra[1], fontsize=7, loc="upper left")
+    fig.tight_layout()
     fig.savefig(out / "ac_primary_resonance.png", dpi=130, bbox_inches="tight")
     plt.close(fig)
     return {"w0": w0, "curves": curves}

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import pathlib
+import warnings
 
 import matplotlib
 
@@ -16,7 +17,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import membrane as m  # noqa: E402
-from membrane.periodic.floquet import stroboscopic  # noqa: E402
+from membrane.periodic.floquet import monodromy, stroboscopic  # noqa: E402
+from membrane.periodic.harmonic import harmonic_system  # noqa: E402
 
 TITLE = "membrane periodic response (DC + AC)"
 
@@ -49,6 +51,20 @@ def run(out: pathlib.Path) -> list[tuple]:
     for p in flip.period_doublings:
         rows.append(("phi_ac = 0.1, c = 0.05: period doubling Omega", "multiplier -1", None,
                      p.value))
+    adaptive = m.frequency_response(mem, 0.2, 0.005, omega=(2.5, 2.9), harmonics=8, points=40)
+    rows.append((f"H adapted from 8 (up to {adaptive.harmonics.max()}): largest error "
+                 "estimate", "tol 1e-6", None, float(adaptive.error.max())))
+    mem5 = m.CircularMembrane(gent, chi=1.0, damping=0.05)
+    small_pd = m.frequency_response(mem5, 0.2, 0.05, omega=(4.6, 5.8), harmonics=8, points=60)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", m.PeriodicAccuracyWarning)
+        sub = small_pd.period_doubled(points=20)
+    i = sub.n_points // 3
+    orb2 = sub.orbit(i)
+    _, defect = monodromy(harmonic_system(mem5, (1.0,), (), orb2.harmonics, 2), (1.0,), (),
+                          orb2.samples, np.array([sub.omega[i], 0.2, 0.05]))
+    rows.append(("phi_ac = 0.05: switched period-2T orbit, CVODES defect over 2T", "CVODES",
+                 0.0, float(defect)))
     ax = frc.plot()
     ax.set_title(r"Gent, $\chi$ = 1, $\phi_{dc}$ = 0.2, $\phi_{ac}$ = 0.005, c = 0.02")
     ax.figure.savefig(out / "periodic_frequency_response.png", dpi=120, bbox_inches="tight")

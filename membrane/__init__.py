@@ -67,6 +67,7 @@ _PUBLIC: dict[str, tuple[str, ...]] = {
         "HybridBranch", "HybridPoint", "HybridProfile", "hybrid_plot",
         "hybrid_profile_plot",
     ),
+    "membrane.periodic.adaptive": ("BranchStopWarning",),
     "membrane.periodic.backbone": (
         "Backbone", "backbone",
     ),

@@ -10,11 +10,11 @@ import pytest
 
 import membrane as m
 from membrane.actuator import continuation as cont
-from membrane.periodic.adaptive import BranchStopWarning
 from membrane.periodic.doubling import _antiperiodic_part
 from membrane.periodic.floquet import monodromy
 from membrane.periodic.harmonic import harmonic_system, tail_error
 
+BranchStopWarning = m.BranchStopWarning
 GENT = m.Gent(Jm=138.8)
 MEM2 = m.CircularMembrane(GENT, chi=1.0, damping=0.02)
 MEM5 = m.CircularMembrane(GENT, chi=1.0, damping=0.05)
