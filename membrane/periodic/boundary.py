@@ -171,6 +171,10 @@ def _critical(membrane: CircularMembrane, phi_dc: float, omega: float, lam0: flo
     return "none", math.nan, root * path.x[-1]
 
 
+#: Forcing periods per CVODES chunk of a boundary check.
+CHUNK = 25
+
+
 def _verify(membrane: CircularMembrane, phi_dc: float, omega: float, crit: float,
             harmonics: int, factor: float, periods: int, margin: float) -> BoundaryCheck:
     from membrane.periodic.orbit import periodic_orbit
@@ -185,15 +189,29 @@ def _verify(membrane: CircularMembrane, phi_dc: float, omega: float, crit: float
     except ValueError:  # above a fold it does not
         ref = below
     kick = 1e-4 * max(ref.amplitude, 1e-2)
-    x0 = [ref.stretch[0] + kick, ref.rate[0]]
-    try:
-        strobe = stroboscopic(membrane, Waveform(phi_dc, ac), omega, x0, periods)
-    except RuntimeError:  # CVODES stopped at the lock-up: snap-through
-        return BoundaryCheck(omega, ac, True, math.inf)
-    dist = np.abs(strobe[0] - ref.stretch[0])
+    far = 0.2 * max(ref.amplitude, 1e-2)
+    x = np.array([ref.stretch[0] + kick, ref.rate[0]])
+    # in chunks of CHUNK periods (exact: each starts at a multiple of the period), ending
+    # early once the verdict is settled: far from the orbit (left), or the kick decayed to
+    # 1e-3 of itself (the orbit attracts: it stays); only slow growth needs every period
+    parts: list[np.ndarray] = []
+    done = 0
+    while done < periods:
+        k = min(CHUNK, periods - done)
+        try:
+            part = stroboscopic(membrane, Waveform(phi_dc, ac), omega, x, k)
+        except RuntimeError:  # CVODES stopped at the lock-up: snap-through
+            return BoundaryCheck(omega, ac, True, math.inf)
+        parts.append(part)
+        done += k
+        x = part[:, -1]
+        recent = np.abs(part[0, -10:] - ref.stretch[0])
+        if recent[-1] > far or (done >= 2 * CHUNK and np.max(recent) < 1e-3 * kick):
+            break
+    dist = np.abs(np.concatenate([p[0] for p in parts]) - ref.stretch[0])
     first, last = float(np.max(dist[:10])), float(np.max(dist[-10:]))
     # stays: the kick decays; leaves: the distance grows, or the state is far away
-    left = last > 0.2 * max(ref.amplitude, 1e-2) or last > 2 * first + 10 * kick
+    left = last > far or last > 2 * first + 10 * kick
     return BoundaryCheck(omega, ac, bool(left), last)
 
 
@@ -225,7 +243,9 @@ def ac_stability_boundary(
     verify : sequence of int
         Indices of ``omega`` checked by CVODES at ``1 -+ margin`` times the critical value.
     periods : int
-        Forcing periods of each CVODES check (>= 20).
+        Largest number of forcing periods of each CVODES check (>= 20); a check
+        ends early (in chunks of :data:`CHUNK`) once it is far from the orbit
+        or its initial kick has decayed to 1e-3 of itself.
     margin : float
         Relative distance of the CVODES checks from the boundary (0 < margin < 0.5).
 
