@@ -28,7 +28,7 @@ from membrane._checks import finite_array, integer, real
 from membrane.actuator.continuation import continuation
 from membrane.actuator.membrane import CircularMembrane
 from membrane.periodic import _inputs as inp
-from membrane.periodic.branch import _locate_pd, _pd_test
+from membrane.periodic.adaptive import _locate_pd, _pd_test
 from membrane.periodic.floquet import stroboscopic
 from membrane.periodic.harmonic import harmonic_system
 from membrane.periodic.orbit import floquet_multipliers, rest_equilibrium

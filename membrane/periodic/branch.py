@@ -25,9 +25,16 @@ import numpy as np
 from membrane._checks import integer
 from membrane.actuator.membrane import CircularMembrane
 from membrane.periodic import _inputs as inp
-from membrane.periodic.adaptive import LIMIT, BranchStopWarning, stop_message, trace
+from membrane.periodic.adaptive import (
+    LIMIT,
+    BranchStopWarning,
+    _locate_pd,
+    _pd_test,
+    stop_message,
+    trace,
+)
 from membrane.periodic.doubling import switch_branch
-from membrane.periodic.harmonic import HarmonicSystem, harmonic_system, resample, tail_error
+from membrane.periodic.harmonic import harmonic_system, resample, tail_error
 from membrane.periodic.orbit import (
     FLOQUET_METHODS,
     STABILITY_TOL,
@@ -294,43 +301,6 @@ class ResponseBranch:
         from membrane.periodic.plot import branch_plot
 
         return branch_plot([self], ax=ax, quantity=quantity, units=units)
-
-
-def _pd_test(rho: np.ndarray) -> float:
-    return float(np.real(np.prod(1.0 + rho)))
-
-
-def _locate_pd(system: HarmonicSystem, waveform: Waveform, q0: np.ndarray, i_q: int,
-               y0: np.ndarray, y1: np.ndarray, g0: float, g1: float,
-               method: FloquetMethod) -> tuple[np.ndarray, float, bool]:
-    """Regula falsi (Illinois) on ``(1 + rho1)(1 + rho2)`` between two branch points."""
-    a, b, ga, gb = 0.0, 1.0, g0, g1
-    best = (y0[:-1], float(y0[-1]), False)
-    side = 0
-    for _ in range(40):
-        w = a - ga * (b - a) / (gb - ga)
-        y = (1 - w) * y0 + w * y1
-        q = q0.copy()
-        q[i_q] = y[-1]
-        lam = system.solve(y[:-1], q)
-        if lam is None:
-            return best
-        g = _pd_test(floquet_multipliers(system, waveform.scaled(dc=q[1], ac=q[2]), lam, q,
-                                         method)[0])
-        best = (lam, float(y[-1]), False)
-        if abs(b - a) * abs(y1[-1] - y0[-1]) < 1e-11 or g == 0:
-            return lam, float(y[-1]), True
-        if g * ga > 0:
-            a, ga = w, g
-            if side == -1:
-                gb *= 0.5
-            side = -1
-        else:
-            b, gb = w, g
-            if side == 1:
-                ga *= 0.5
-            side = 1
-    return best
 
 
 def run_branch(membrane: CircularMembrane, waveform: Waveform, omega: float,
