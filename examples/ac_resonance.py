@@ -63,8 +63,8 @@ def primary(out: pathlib.Path) -> dict:
               label="harmonics H used (right axis)")
     twin.set_ylabel("harmonics H (-)")
     twin.set_ylim(0, 1.1 * big.harmonics.max())
-    full.set_title(rf"$\phi_{{ac}}$ = 0.01, whole branch (adaptive H, up to "
-                   rf"{big.harmonics.max()})")
+    full.set_title(rf"$\phi_{{ac}}$ = 0.01 past its fold: H adapts "
+                   rf"{big.harmonics.min()}..{big.harmonics.max()} (ends at the cap)")
     lines = full.get_legend_handles_labels()
     extra = twin.get_legend_handles_labels()
     full.legend(lines[0] + extra[0], lines[1] + extra[1], fontsize=7, loc="upper left")
