@@ -92,6 +92,7 @@ def stop_message(membrane: CircularMembrane, waveform: Waveform, name: str, valu
              "max_steps": "it used all its steps",
              "x_bounds": "the stretch left its range",
              "harmonics": "Newton failed after changing the harmonics",
+             "segments": f"H changed {_MAX_SEGMENTS} times (raise max_harmonics or tol)",
              "limit": f"the truncation error exceeded {LIMIT:.0e} at the cap of H"
              }.get(reason, reason)
     text = f"branch stopped at {name}={value:.6g} before the end of its range: {cause}"
@@ -171,6 +172,8 @@ def trace(membrane: CircularMembrane, waveform: Waveform, omega: float, name: st
         out.harmonics.extend([harmonics] * keep)
         out.folds.extend((f, offset) for f in path.folds)
         out.reason = why if why in ("limit", "stop", "stalled") else path.reason
+        if why in ("raise", "lower") and not switch:
+            out.reason = "max_steps"  # the step budget ran out at a change of H
         if not switch:
             break
         new = math.ceil(GROWTH * harmonics) if why == "raise" else int(harmonics / GROWTH)
@@ -189,6 +192,11 @@ def trace(membrane: CircularMembrane, waveform: Waveform, omega: float, name: st
         t = path.tangent[-1]
         orient = np.append(resample(t[:-1], n_new) * (root / math.sqrt(n_new)), t[-1])
         p = float(path.p[-1])
+    else:  # H changed _MAX_SEGMENTS times: keep the last re-solved point and say so
+        out.samples.append(lam)
+        out.values.append(p)
+        out.harmonics.append(harmonics)
+        out.reason = "segments"
     return out
 
 

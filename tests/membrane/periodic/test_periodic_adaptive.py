@@ -235,3 +235,14 @@ def test_cli_si_flags_without_scales(argv, message, capsys):
 
     assert main(["frequency-response", *argv]) != 0
     assert message in capsys.readouterr().err
+
+
+def test_too_many_changes_of_h_end_the_branch_with_a_warning(monkeypatch):
+    from membrane.periodic import adaptive
+
+    monkeypatch.setattr(adaptive, "_MAX_SEGMENTS", 1)
+    with pytest.warns(BranchStopWarning, match="H changed 1 times"):
+        frc = m.frequency_response(MEM2, 0.2, 0.005, omega=(2.5, 2.9), harmonics=8,
+                                   points=40)
+    assert frc.reason == "segments" and frc.omega[-1] < 2.9
+    assert frc.harmonics[-1] > 8  # the re-solved point at the raised H is kept
