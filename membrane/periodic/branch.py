@@ -232,7 +232,8 @@ class ResponseBranch:
                              tail_error(self._own(index)), math.nan)
 
     def period_doubled(self, point: BranchPoint | None = None, *, points: int = 100,
-                       floquet: FloquetMethod = "magnus") -> ResponseBranch:
+                       floquet: FloquetMethod = "magnus",
+                       max_harmonics: int | None = None) -> ResponseBranch:
         """Switch onto the period-doubled branch at a period-doubling point.
 
         Parameters
@@ -243,6 +244,9 @@ class ResponseBranch:
             Resolution of the new branch, as in :func:`frequency_response`.
         floquet : {"magnus", "hill", "monodromy"}
             Multipliers of each point.
+        max_harmonics : int, optional
+            Cap of H on the new branch (its orbits start with twice the point's H;
+            default three times that).
 
         Returns
         -------
@@ -255,7 +259,7 @@ class ResponseBranch:
         >>> import membrane as m
         >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0, damping=0.02)
         >>> frc = m.frequency_response(mem, 0.2, 0.05, omega=(4.8, 5.8), harmonics=8)
-        >>> sub = frc.period_doubled()
+        >>> sub = frc.period_doubled(points=30, max_harmonics=16)
         >>> sub.multiple, bool(sub.amplitude.max() > frc.amplitude.max())
         (2, True)
         """
@@ -267,9 +271,12 @@ class ResponseBranch:
         if not isinstance(point, BranchPoint) or point.kind != "period-doubling":
             raise TypeError(f"ResponseBranch.period_doubled: point must be a period-doubling "
                             f"BranchPoint of this branch, got {point!r}")
-        points = integer("ResponseBranch.period_doubled", "points", points, minimum=10)
+        owner = "ResponseBranch.period_doubled"
+        points = integer(owner, "points", points, minimum=10)
+        start = point.samples.size - 1  # 2H of the point = H of the doubled orbit
+        cap = _cap(owner, start, max_harmonics)
         with inp.single_thread():
-            return switch_branch(self, point, points, floquet, run_branch, _INDEX, _Q)
+            return switch_branch(self, point, points, floquet, run_branch, _INDEX, _Q, cap)
 
     def plot(self, ax: Any = None, quantity: Literal["amplitude", "extremes"] = "amplitude",
              units: Literal["nondimensional", "si"] = "nondimensional") -> Any:

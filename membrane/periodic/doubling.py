@@ -58,7 +58,7 @@ def _antiperiodic_part(lam: np.ndarray) -> float:
 
 
 def switch_branch(branch, point, points: int, floquet: str, run_branch, index: dict,
-                  names: dict):
+                  names: dict, max_harmonics: int):
     """The period-doubled branch from ``point`` of ``branch`` (see the module docstring).
 
     ``run_branch``, ``index`` and ``names`` come from :mod:`membrane.periodic.branch`
@@ -98,7 +98,7 @@ def switch_branch(branch, point, points: int, floquet: str, run_branch, index: d
             return run_branch(mem, wf, branch.base_omega if branch.parameter != "omega"
                               else float(y[-1]), branch.parameter, y[:-1], float(y[-1]),
                               (lo, hi), 1, points, floquet, 2, stop=back_on_primary,
-                              max_harmonics=3 * sys2.harmonics, tangent=np.append(v, 0.0))
+                              max_harmonics=max_harmonics, tangent=np.append(v, 0.0))
         except ValueError:
             continue
     raise ValueError(f"period_doubled: no period-doubled orbit found near "
