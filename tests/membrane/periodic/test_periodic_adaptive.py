@@ -246,3 +246,18 @@ def test_too_many_changes_of_h_end_the_branch_with_a_warning(monkeypatch):
                                    points=40)
     assert frc.reason == "segments" and frc.omega[-1] < 2.9
     assert frc.harmonics[-1] > 8  # the re-solved point at the raised H is kept
+
+
+@pytest.mark.parametrize("call, error, message", [
+    (lambda: m.frequency_response(MEM2, 0.2, 0.005, omega=(2.5, 2.6), harmonics=8,
+                                  max_harmonics=4), ValueError, "max_harmonics must be an int >="),
+    (lambda: m.frequency_response(MEM2, 0.2, 0.005, omega=(2.5, 2.6), harmonics=8,
+                                  max_harmonics=12.0), TypeError, "max_harmonics must be an int"),
+    (lambda: m.continue_orbit(m.periodic_orbit(MEM2, 0.2, 0.005, 2.5, harmonics=6), "omega",
+                              (2.5, 2.6), tol=2.0), ValueError, "tol must be in"),
+    (lambda: m.continue_orbit(m.periodic_orbit(MEM2, 0.2, 0.005, 2.5, harmonics=6), "omega",
+                              (2.5, 2.6), max_harmonics=True), TypeError, "max_harmonics"),
+])
+def test_bad_adaptive_arguments(call, error, message):
+    with pytest.raises(error, match=message):
+        call()
