@@ -146,23 +146,39 @@ def test_undamped_membrane_stops_with_the_cause_named():
     assert frc.reason != "p_bounds" and frc.omega[-1] < 1.5 and frc.n_points < 200
 
 
-def test_stall_guard_ends_a_branch_whose_steps_vanish():
-    from membrane.periodic.adaptive import STALL_STEPS, trace
+def test_stall_guard_ends_a_branch_whose_steps_vanish(monkeypatch):
+    from membrane.actuator.continuation import ContinuationResult
+    from membrane.periodic import adaptive
 
-    # a stop callback that is never true and a range far away: the steps shrink by design of
-    # the engine only at the undamped resonance; here the stall is forced by a tiny range
-    wf = m.Waveform(0.2, 0.005)
-    start = m.periodic_orbit(MEM2, 0.2, 0.005, 2.5, harmonics=8).samples
-    run = trace(MEM2, wf, 2.5, "omega", start, 2.5, (2.5, 2.5 + 1e-9), 1, 10, 1, None, None,
-                1e-6, 8)
-    assert run.reason == "p_bounds"
-    # undamped, fixed H: the crawl towards the superharmonic resonance is caught
+    def crawling(F, x0, p0, *, stop, **kwargs):  # an engine whose accepted steps vanish
+        z = np.asarray(x0, dtype=float)
+        xs, ps = [], []
+        for k in range(1000):
+            xs.append(z)
+            ps.append(p0 + 1e-12 * k)
+            if stop(z, ps[-1]):
+                break
+        t = np.tile(np.append(np.zeros(z.size), 1.0), (len(ps), 1))
+        return ContinuationResult(x=np.array(xs), p=np.array(ps), tangent=t, stable=None,
+                                  folds=(), reason="stop")
+
+    monkeypatch.setattr(adaptive, "continuation", crawling)
+    with pytest.warns(BranchStopWarning, match="stall"):
+        frc = m.frequency_response(MEM2, 0.2, 0.005, omega=(2.5, 2.9), harmonics=8,
+                                   points=40)
+    assert frc.reason == "stalled" and frc.n_points == adaptive.STALL_STEPS + 1
+
+
+def test_undamped_crawl_at_fixed_h_ends_near_the_superharmonic():
+    from membrane.periodic.adaptive import trace
+
+    # before: 1100 points crawling at Omega = 0.8935 (k = 3); the engine now ends it early
     mem = m.CircularMembrane(m.Gent(), chi=1.0)
     start = m.periodic_orbit(mem, 0.2, 0.01, 0.85, harmonics=20).samples
     run = trace(mem, m.Waveform(0.2, 0.01), 0.85, "omega", start, 0.85, (0.85, 3.0), 1, 280,
                 1, None, None, 1e-3, 20)
-    assert run.reason in ("stalled", "limit", "newton", "step_min")
-    assert len(run.values) < 20 * 280 and STALL_STEPS == 50
+    assert run.reason in ("newton", "stalled", "step_min") and len(run.values) < 1100
+    assert 0.88 < run.values[-1] < 0.90  # 3 Omega near omega0 = 2.64
 
 
 @pytest.mark.slow
