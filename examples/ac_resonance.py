@@ -57,10 +57,10 @@ def primary(out: pathlib.Path) -> dict:
     # the whole phi_ac = 0.01 curve: H adapts (16 .. 48) past its fold onto the cross-well
     # (snap-through) orbits; the H used is drawn on a second axis
     big = curves[-1]
-    branch_plot([big], ax=full, labels=[labels[-1]])
+    branch_plot(curves, ax=full, labels=labels)  # all three: the same styles as on the left
     twin = full.twinx()
     twin.plot(big.omega, big.harmonics, color="0.45", lw=0.9, ls=(0, (4, 2, 1, 2)),
-              label="harmonics H used (right axis)")
+              label=rf"harmonics H used, {labels[-1]} (right axis)")
     twin.set_ylabel("harmonics H (-)")
     twin.set_ylim(0, 1.1 * big.harmonics.max())
     full.set_title(rf"$\phi_{{ac}}$ = 0.01 past its fold: H adapts "
