@@ -173,12 +173,6 @@ class FoldCurve:
         return fold_curve_plot(self, ax=ax)
 
 
-def _residual(membrane: CircularMembrane) -> ca.Function:
-    lam, phi = ca.SX.sym("lam"), ca.SX.sym("phi")
-    r = membrane.residual(lam, phi, membrane.chi)[0]
-    return ca.Function("membrane_residual", [lam, phi], [r])
-
-
 def _stretch_stop(membrane: CircularMembrane, stretch_max: float | None) -> float:
     lock = membrane.max_stretch
     top = lock - 1e-3 * (lock - 1) if math.isfinite(lock) else TRACE_STRETCH_MAX
@@ -232,10 +226,12 @@ def trace(
         phi_max = 1.5 * max(f.phi for f in exact) if exact else 1.0
     else:
         phi_max = real("trace", "phi_max", phi_max, positive=True)
-    F = _residual(membrane)
+    # membrane.residual(lam, phi, chi) is shared per material: with chi as the fixed third
+    # input the continuation system derived from it is cached across membranes and calls
     res, chi = fast(membrane.residual), membrane.chi
     result = continuation(
-        F, [membrane.prestretch], 0.0, direction=1, step=step, step_max=step_max,
+        membrane.residual, [membrane.prestretch], 0.0, parameters=[chi], direction=1,
+        step=step, step_max=step_max,
         step_min=1e-10, max_steps=max_steps, p_bounds=(-1e-12, phi_max),
         x_bounds=([1.0], [top]),
         stability=lambda x, p: res.scalars(float(x[0]), p, chi)[1] > 0,
