@@ -29,9 +29,9 @@ from membrane.actuator.continuation import continuation
 from membrane.actuator.membrane import CircularMembrane
 from membrane.actuator.simulate import SimulationError, simulate
 from membrane.periodic import _inputs as inp
-from membrane.periodic.branch import _locate_pd, _pd_test
+from membrane.periodic.adaptive import _locate_pd, _pd_test
 from membrane.periodic.floquet import ATOL, RTOL
-from membrane.periodic.harmonic import harmonic_system, scaled_function
+from membrane.periodic.harmonic import harmonic_system
 from membrane.periodic.orbit import floquet_multipliers, rest_equilibrium
 from membrane.periodic.waveform import Waveform
 
@@ -140,7 +140,7 @@ def _critical(membrane: CircularMembrane, phi_dc: float, omega: float, lam0: flo
     system = harmonic_system(membrane, wf.cos, wf.sin, harmonics, 1)
     q0 = np.array([omega, phi_dc, 0.0])
     root = math.sqrt(system.n)
-    fn = scaled_function(system, "ac", q0)
+    fn = system.family("ac")
     state: dict[str, Any] = {"g": 1.0, "x": None, "p": 0.0, "kind": "none"}
 
     def stop(z: np.ndarray, p: float) -> bool:
@@ -160,7 +160,7 @@ def _critical(membrane: CircularMembrane, phi_dc: float, omega: float, lam0: flo
 
     h = min(ac_max / 20, 0.02)  # in phi_ac and in RMS stretch
     top = min(membrane.max_stretch, 1e3) / root
-    path = continuation(fn, np.full(system.n, lam0 / root), 0.0, step=h, step_max=h,
+    path = continuation(fn, np.full(system.n, lam0 / root), 0.0, parameters=q0, step=h, step_max=h,
                         step_min=1e-9 * h, p_bounds=(-math.inf, ac_max), max_steps=4000,
                         stop=stop, progress=False, tol=1e-11,
                         x_bounds=([1e-3 / root] * system.n, [top] * system.n))
@@ -173,6 +173,10 @@ def _critical(membrane: CircularMembrane, phi_dc: float, omega: float, lam0: flo
                                "magnus")
         return "period-doubling", p, lam
     return "none", math.nan, root * path.x[-1]
+
+
+#: Forcing periods per CVODES chunk of a boundary check.
+CHUNK = 25
 
 
 def _verify(membrane: CircularMembrane, phi_dc: float, omega: float, crit: float,
@@ -189,16 +193,30 @@ def _verify(membrane: CircularMembrane, phi_dc: float, omega: float, crit: float
     except ValueError:  # above a fold it does not
         ref = below
     kick = 1e-4 * max(ref.amplitude, 1e-2)
-    x0 = [ref.stretch[0] + kick, ref.rate[0]]
-    try:  # one CVODES run with the voltage inside the ODE, sampled once per period
-        strobe = simulate(membrane, Waveform(phi_dc, ac), periods * 2 * math.pi / omega,
-                          x0=x0, n_points=periods + 1, omega=omega, **TOLERANCES).states[:, 1:]
-    except SimulationError:  # CVODES stopped at the lock-up: snap-through
-        return BoundaryCheck(omega, ac, True, math.inf)
-    dist = np.abs(strobe[0] - ref.stretch[0])
+    far = 0.2 * max(ref.amplitude, 1e-2)
+    x = np.array([ref.stretch[0] + kick, ref.rate[0]])
+    # in chunks of CHUNK periods (exact: each starts at a multiple of the period), ending
+    # early once the verdict is settled: far from the orbit (left), or the kick decayed to
+    # 1e-3 of itself (the orbit attracts: it stays); only slow growth needs every period
+    parts: list[np.ndarray] = []
+    done = 0
+    while done < periods:
+        k = min(CHUNK, periods - done)
+        try:  # one CVODES run with the voltage inside the ODE, sampled once per period
+            part = simulate(membrane, Waveform(phi_dc, ac), k * 2 * math.pi / omega, x0=x,
+                            n_points=k + 1, omega=omega, **TOLERANCES).states[:, 1:]
+        except SimulationError:  # CVODES stopped at the lock-up: snap-through
+            return BoundaryCheck(omega, ac, True, math.inf)
+        parts.append(part)
+        done += k
+        x = part[:, -1]
+        recent = np.abs(part[0, -10:] - ref.stretch[0])
+        if recent[-1] > far or (done >= 2 * CHUNK and np.max(recent) < 1e-3 * kick):
+            break
+    dist = np.abs(np.concatenate([p[0] for p in parts]) - ref.stretch[0])
     first, last = float(np.max(dist[:10])), float(np.max(dist[-10:]))
     # stays: the kick decays; leaves: the distance grows, or the state is far away
-    left = last > 0.2 * max(ref.amplitude, 1e-2) or last > 2 * first + 10 * kick
+    left = last > far or last > 2 * first + 10 * kick
     return BoundaryCheck(omega, ac, bool(left), last)
 
 
@@ -230,7 +248,9 @@ def ac_stability_boundary(
     verify : sequence of int
         Indices of ``omega`` checked by CVODES at ``1 -+ margin`` times the critical value.
     periods : int
-        Forcing periods of each CVODES check (>= 20).
+        Largest number of forcing periods of each CVODES check (>= 20); a check
+        ends early (in chunks of :data:`CHUNK`) once it is far from the orbit
+        or its initial kick has decayed to 1e-3 of itself.
     margin : float
         Relative distance of the CVODES checks from the boundary (0 < margin < 0.5).
 

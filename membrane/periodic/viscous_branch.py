@@ -159,4 +159,4 @@ def viscous_branch(orbit: PeriodicOrbit, parameter: str, bounds: tuple[float, fl
     xi = zs[:, system.n:].reshape(path.n_points, system.branches, system.n)
     return branch_class(membrane, waveform, float(orbit.omega), parameter, path.p.copy(),
                         lam.copy(), rho, orbit.multiple, folds, tuple(pds), path.reason,
-                        inelastic=xi.copy())
+                        np.full(path.n_points, orbit.harmonics), inelastic=xi.copy())
