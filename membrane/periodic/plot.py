@@ -99,8 +99,11 @@ def branch_plot(branches: Sequence[Any], ax: Any = None, quantity: str = "amplit
                 stable = bool(br.stable[run.start])
                 ax.plot(x[run], y[run], color=color, lw=1.6 if stable else 1.2,
                         ls=_STYLES[i % len(_STYLES)] if stable else "--")
-        ax.plot([], [], color=color, ls=_STYLES[i % len(_STYLES)], label=f"{name}, stable")
-        ax.plot([], [], color=color, ls="--", lw=1.2, label=f"{name}, unstable")
+        # legend entries only for what is drawn (a branch may be all stable or all unstable)
+        if br.stable.any():
+            ax.plot([], [], color=color, ls=_STYLES[i % len(_STYLES)], label=f"{name}, stable")
+        if not br.stable.all():
+            ax.plot([], [], color=color, ls="--", lw=1.2, label=f"{name}, unstable")
         for pts, marker, what in ((br.folds, "o", "fold (jump)"),
                                   (br.period_doublings, "D", "period doubling")):
             if pts:
