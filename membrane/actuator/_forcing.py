@@ -190,6 +190,9 @@ def units(membrane: CircularMembrane, phi: Any, t_final: Any, times: Any,
     return nondimensional(voltage, "voltage", v_scale, "voltage"), t_final, times
 
 
+#: Output-interval length (tau, tens of natural periods) per base CVODES step budget.
+STEP_SPAN = 100.0
+
 #: ``run(start, stop, state)``: the states at ``t[start + 1 : stop + 1]`` from ``state`` at
 #: ``t[start]`` (one CVODES call; RuntimeError if it fails).
 Run = Callable[[int, int, np.ndarray], Any]
@@ -198,6 +201,10 @@ Run = Callable[[int, int, np.ndarray], Any]
 def sampled_run(membrane: CircularMembrane, opts: dict, t: np.ndarray,
                  values: np.ndarray) -> Run:
     """Piecewise-linear samples as controls ``phi = u0 + u1 (tau - u2)`` per output interval."""
+    # CVODES' step limit counts per output interval: allow it per STEP_SPAN of tau spanned,
+    # so a long run with few outputs is not cut short (the guard against a stall stays finite)
+    spans = max(1, math.ceil(float(np.max(np.diff(t))) / STEP_SPAN))
+    opts = {**opts, "max_num_steps": opts["max_num_steps"] * spans}
     x, u, tau = ca.SX.sym("x", membrane.n_states), ca.SX.sym("u", 3), ca.SX.sym("t")
     dae = {"x": x, "u": u, "t": tau, "ode": membrane.ode(x, u[0] + u[1] * (tau - u[2]))}
     controls = np.zeros((3, t.size))

@@ -181,3 +181,12 @@ _SI = m.CircularMembrane.from_physical(m.VHB4910.material, m.VHB4910.shear_modul
 def test_bad_periodic_input(membrane, args, kwargs, exc, match):
     with pytest.raises(exc, match=match):
         m.simulate(membrane, *args, **kwargs)
+
+
+def test_long_constant_run_with_two_outputs_is_not_cut_short():
+    # the CVODES step budget grows with the output interval (one interval of 4000 tau here)
+    mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0)
+    run = m.simulate(mem, 0.2, t_final=4000.0, n_points=2)
+    energy = run.energy
+    assert np.all(np.isfinite(run.stretch))
+    assert abs(energy[-1] - energy[0]) < 1e-6 * abs(energy[0])  # undamped: conserved
