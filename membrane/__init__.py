@@ -79,8 +79,14 @@ _PUBLIC: dict[str, tuple[str, ...]] = {
     "membrane.periodic.branch": (
         "BranchPoint", "ResponseBranch", "continue_orbit", "frequency_response",
     ),
+    "membrane.periodic.collocation_orbit": (
+        "CollocationOrbit", "collocation_orbit",
+    ),
     "membrane.periodic.orbit": (
         "PeriodicAccuracyWarning", "PeriodicOrbit", "periodic_orbit",
+    ),
+    "membrane.periodic.piecewise": (
+        "PiecewiseWaveform",
     ),
     "membrane.periodic.waveform": (
         "Waveform",

@@ -21,6 +21,7 @@ from membrane._checks import integer
 from membrane.actuator.continuation import continuation
 from membrane.actuator.membrane import CircularMembrane
 from membrane.periodic import _inputs as inp
+from membrane.periodic._accuracy import STABILITY_TOL, PeriodicAccuracyWarning
 from membrane.periodic.floquet import hill_multipliers, magnus_monodromy, monodromy
 from membrane.periodic.harmonic import (
     HarmonicSystem,
@@ -40,26 +41,6 @@ __all__ = [
 
 FloquetMethod = Literal["monodromy", "magnus", "hill"]
 FLOQUET_METHODS = ("monodromy", "magnus", "hill")
-
-
-#: Multipliers with modulus below ``1 + STABILITY_TOL`` count as stable: an undamped
-#: membrane has neutral multipliers on the unit circle, equal to 1 only to rounding.
-STABILITY_TOL = 1e-7
-
-
-class PeriodicAccuracyWarning(UserWarning):
-    """The truncation error estimate of an orbit exceeds the requested tolerance.
-
-    Examples
-    --------
-    >>> import warnings, membrane as m
-    >>> mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0, damping=0.05)
-    >>> with warnings.catch_warnings(record=True) as w:
-    ...     warnings.simplefilter("always")
-    ...     _ = m.periodic_orbit(mem, 0.2, 0.02, 2.5, harmonics=2)
-    >>> w[0].category.__name__
-    'PeriodicAccuracyWarning'
-    """
 
 
 def _extremum(c: np.ndarray, s: float, sign: float) -> float:
