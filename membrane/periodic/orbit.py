@@ -385,9 +385,12 @@ def periodic_orbit(
     harmonics: int = 20,
     multiple: int = 1,
     guess: PeriodicOrbit | np.ndarray | None = None,
-    floquet: FloquetMethod = "monodromy",
+    floquet: FloquetMethod | Literal["collocation"] | None = None,
     tol: float = 1e-6,
-) -> PeriodicOrbit:
+    method: Literal["harmonic", "collocation"] = "harmonic",
+    mesh: int = 40,
+    degree: int = 4,
+) -> Any:
     """Periodic steady state under ``phi = phi_dc + phi_ac cos(Omega tau)`` (or a waveform).
 
     Parameters
@@ -409,15 +412,24 @@ def periodic_orbit(
         Start of Newton's method (samples over one orbit period, any odd count);
         default the linear response about the DC equilibrium, then continuation
         in phi_ac from rest.
-    floquet : {"monodromy", "magnus", "hill"}
+    floquet : {"monodromy", "magnus", "hill", "collocation"}, optional
         Multipliers from the CVODES monodromy matrix (also gives the shooting
-        defect), a Magnus product along the orbit, or Hill's method.
+        defect; the default of harmonic balance), a Magnus product along the orbit,
+        Hill's method, or (``method="collocation"``, its default) condensed from the
+        collocation Jacobian.
     tol : float
         Truncation error above which a :class:`PeriodicAccuracyWarning` is issued.
+    method : {"harmonic", "collocation"}
+        Harmonic balance (``harmonics``) or Gauss collocation in time (``mesh``,
+        ``degree``; :func:`membrane.periodic.collocation_orbit.collocation_orbit`, which
+        also takes a :class:`~membrane.periodic.piecewise.PiecewiseWaveform`).
+    mesh, degree : int
+        Mesh intervals and Gauss points per interval of collocation (ignored by
+        harmonic balance).
 
     Returns
     -------
-    PeriodicOrbit
+    PeriodicOrbit or CollocationOrbit
 
     Examples
     --------
@@ -429,6 +441,18 @@ def periodic_orbit(
     (True, True, True)
     """
     owner = "periodic_orbit"
+    if method == "collocation":
+        from membrane.periodic.collocation_orbit import collocation_orbit
+
+        if floquet not in (None, "collocation", "monodromy"):
+            raise ValueError(f"{owner}: method='collocation' takes floquet 'collocation' or "
+                             f"'monodromy', got {floquet!r}")
+        return collocation_orbit(membrane, phi_dc, phi_ac, omega, waveform=waveform, mesh=mesh,
+                                 degree=degree, multiple=multiple, guess=guess,
+                                 floquet=floquet or "collocation", tol=tol)
+    if method != "harmonic":
+        raise ValueError(f"{owner}: method must be 'harmonic' or 'collocation', got {method!r}")
+    floquet = "monodromy" if floquet is None else floquet
     membrane = inp.membrane_arg(owner, membrane)
     phi_dc = inp.voltage_arg(owner, membrane, phi_dc, "phi_dc")
     phi_ac = inp.voltage_arg(owner, membrane, phi_ac, "phi_ac", nonnegative=True)
