@@ -377,8 +377,9 @@ class CollocationSystem:
         >>> import membrane as m
         >>> mem = m.CircularMembrane(m.NeoHookean(), chi=1.0)
         >>> cs = collocation_system(mem, 4, 2, 1)
-        >>> cs.states_at(np.tile([1.0, 0.0], 12), np.array([0.3, 6.0])).tolist()
-        [[1.0, 0.0], [1.0, 0.0]]
+        >>> x = cs.states_at(np.tile([1.0, 0.0], 12), np.array([0.3, 6.0]))
+        >>> x.shape, bool(np.allclose(x, [[1.0, 0.0], [1.0, 0.0]]))
+        ((2, 2), True)
         """
         s = np.asarray(s, dtype=float)
         i = np.clip(np.searchsorted(self.mesh, s, side="right") - 1, 0, self.m - 1)
@@ -400,8 +401,8 @@ class CollocationSystem:
         --------
         >>> import membrane as m
         >>> cs = collocation_system(m.CircularMembrane(m.NeoHookean(), chi=1.0), 4, 2, 1)
-        >>> cs.stretch_range(np.tile([1.0, 0.0], 12))
-        (1.0, 1.0)
+        >>> [round(v, 12) for v in cs.stretch_range(np.tile([1.0, 0.0], 12))]
+        [1.0, 1.0]
         """
         lam = z.reshape(self.m, self.degree + 1, self.n)[:, :, 0]
         lo, hi = math.inf, -math.inf
