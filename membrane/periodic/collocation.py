@@ -172,9 +172,13 @@ class CollocationSystem:
             cols.append((base[:, None] + k * n + a[None, :]).ravel())
         rows.append(cont_r.ravel())
         cols.append((np.roll(base, -1)[:, None] + a[None, :]).ravel())  # + x_{i+1,0}
-        self._rows, self._cols = np.concatenate(rows), np.concatenate(cols)
+        rows, cols = np.concatenate(rows), np.concatenate(cols)
         self._cont_vals = np.concatenate([np.full(m * n, -e) for e in self.end]
                                          + [np.ones(m * n)])
+        # CSC structure once; each Jacobian only permutes its values (m = 1 repeats entries)
+        self._order = np.lexsort((rows, cols))
+        self._indices = rows[self._order]
+        self._indptr = np.concatenate([[0], np.cumsum(np.bincount(cols, minlength=self.size))])
 
     def times(self, omega: float) -> np.ndarray:
         """Time ``tau`` of every unknown point (interval starts and Gauss points), flattened.
@@ -267,10 +271,13 @@ class CollocationSystem:
         >>> cs.jacobian(b).shape
         (24, 24)
         """
-        from scipy.sparse import coo_matrix
+        from scipy.sparse import csc_matrix
 
-        vals = np.concatenate([blocks.ravel(), self._cont_vals])
-        return coo_matrix((vals, (self._rows, self._cols)), shape=(self.size, self.size)).tocsc()
+        vals = np.concatenate([blocks.ravel(), self._cont_vals])[self._order]
+        jac = csc_matrix((vals, self._indices, self._indptr), shape=(self.size, self.size))
+        if self.m == 1:
+            jac.sum_duplicates()
+        return jac
 
     def monodromy(self, blocks: np.ndarray) -> np.ndarray:
         """Monodromy matrix: the product of the interval transfer matrices (condensed blocks).
