@@ -201,3 +201,11 @@ def test_piecewise_fourier_series_converges_to_the_waveform():
     assert errs[1] < errs[0] < 0.05
     with pytest.raises(ValueError, match="duty"):
         m.PiecewiseWaveform.square(0.2, 0.01, duty=1.0)
+
+
+def test_two_forcing_periods_repeat_the_period_one_orbit(co):
+    two = m.collocation_orbit(MEM, DC, AC, OMEGA, mesh=80, degree=6, multiple=2, guess=co)
+    t = np.linspace(0.0, co.period, 7)
+    assert np.isclose(two.period, 2 * co.period)
+    assert np.max(np.abs(two.states_at(t + co.period) - co.states_at(t))) < 1e-10
+    assert np.max(np.abs(np.abs(two.multipliers) - np.abs(co.multipliers) ** 2)) < 1e-8
