@@ -4,6 +4,7 @@ Modules: ``waveform`` (DC + AC and any periodic voltage), ``harmonic`` (harmonic
 balance with AFT in casadi), ``floquet`` (CVODES monodromy, Magnus, Hill),
 ``orbit`` (one orbit), ``branch`` and ``doubling`` (continuation, folds, period
 doubling, branch switching), ``backbone``, ``boundary`` (AC instability map),
-``plot``.  Users import from the package (``import membrane as m``); this
+``plot``; ``collocation`` and ``collocation_orbit`` (Gauss collocation in time, the
+cross-check of harmonic balance), ``piecewise`` (square and pulse voltages).  Users import from the package (``import membrane as m``); this
 ``__init__`` re-exports nothing.
 """
