@@ -5,6 +5,6 @@ balance with AFT in casadi), ``floquet`` (CVODES monodromy, Magnus, Hill),
 ``orbit`` (one orbit), ``branch`` and ``doubling`` (continuation, folds, period
 doubling, branch switching), ``backbone``, ``boundary`` (AC instability map),
 ``plot``; ``collocation`` and ``collocation_orbit`` (Gauss collocation in time, the
-cross-check of harmonic balance), ``piecewise`` (square and pulse voltages).  Users import from the package (``import membrane as m``); this
-``__init__`` re-exports nothing.
+cross-check of harmonic balance), ``piecewise`` (square and pulse voltages).  Users
+import from the package (``import membrane as m``); this ``__init__`` re-exports nothing.
 """
