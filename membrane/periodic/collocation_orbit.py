@@ -20,6 +20,7 @@ from membrane._checks import integer
 from membrane.actuator.membrane import CircularMembrane
 from membrane.periodic import _inputs as inp
 from membrane.periodic._accuracy import STABILITY_TOL, PeriodicAccuracyWarning
+from membrane.periodic._collocation_start import breaks, from_rest, guess_states, refined
 from membrane.periodic.collocation import (
     MAX_DEGREE,
     MAX_MESH,
@@ -199,6 +200,73 @@ class CollocationOrbit:
         """All multipliers inside the unit circle (up to ``1 + STABILITY_TOL``)."""
         return bool(np.max(np.abs(self.multipliers)) < 1.0 + STABILITY_TOL)
 
+    def energy_balance(self) -> tuple[float, float]:
+        """Work of the electrostatic force and dissipated energy over one period.
+
+        ``int 4 phi^2 lam^3 lam' dtau`` and ``int c lam'^2 dtau`` (plus the dashpots'
+        ``int -2 (du/dxi) . xi' dtau`` of a viscoelastic membrane; see
+        :meth:`membrane.periodic.orbit.PeriodicOrbit.energy_balance`), by the Gauss
+        quadrature of each interval at its collocation points (order ``2 degree``; the
+        voltage is smooth inside the intervals when the mesh holds the switches).
+        The mean of ``phi^2`` is taken out of the work integrand first: it contributes
+        ``mean * [lam^4] = 0`` over a period, but in floating point it leaves the round-off
+        of the derivative of the high-degree polynomials (about 1e-12 at degree 6).
+
+        Returns
+        -------
+        input_work, dissipated : float
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> mem = m.CircularMembrane(m.Gent(), 1.0, damping=0.05)
+        >>> w, d = m.collocation_orbit(mem, 0.2, 0.01, 1.5).energy_balance()
+        >>> bool(abs(w - d) < 1e-8 * d)
+        True
+        """
+        system = self._system
+        weight = (0.5 * np.polynomial.legendre.leggauss(self.degree)[1][None, :]
+                  * np.diff(self.mesh)[:, None] * self.multiple / self.omega)  # dtau
+        x = self.states[:, 1:, :]
+        lam, rate = x[..., 0], x[..., 1]
+        phi = system.voltage(self.waveform).T
+        # a constant c0 in phi^2 contributes c0 [lam^4] = 0 over the period (continuity is
+        # exact); removing it avoids the round-off of a large cancelling DC term
+        force = phi**2 - np.sum(weight * phi**2) / np.sum(weight)
+        work = float(np.sum(weight * 4 * force * lam**3 * rate))
+        dissipation = self.membrane.damping * rate**2
+        if self.membrane.n_inelastic:
+            from membrane.periodic.viscous import branch_dissipation
+
+            xi = x[..., 2:].reshape(-1, self.membrane.n_inelastic).T
+            dissipation = dissipation + branch_dissipation(
+                self.membrane, lam.ravel(), rate.ravel(), xi).reshape(lam.shape)
+        return work, float(np.sum(weight * dissipation))
+
+    def plot_multipliers(self, ax: Any = None) -> Any:
+        """Multipliers and the unit circle; see :func:`membrane.periodic.plot.multipliers_plot`.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw in.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+
+        Examples
+        --------
+        >>> import membrane as m
+        >>> orb = m.collocation_orbit(m.CircularMembrane(m.Gent(), 1.0, damping=0.05), 0.2,
+        ...                           0.01, 1.5, mesh=8)
+        >>> orb.plot_multipliers().get_xlabel()
+        'Re $\\\\rho$ (-)'
+        """
+        from membrane.periodic.plot import multipliers_plot
+
+        return multipliers_plot([self], ax=ax)
+
     def plot(self, ax: Any = None, kind: Literal["time", "phase"] = "time") -> Any:
         """The orbit in time or in the phase plane; see :func:`collocation_plot`.
 
@@ -270,79 +338,6 @@ def collocation_plot(orbit: CollocationOrbit, ax: Any = None, kind: str = "time"
         ax.set_ylabel(r"rate $d\lambda/d\tau$ (-)")
     ax.legend(fontsize=8)
     return ax
-
-
-def _breaks(waveform: Waveform | PiecewiseWaveform, multiple: int) -> tuple[float, ...]:
-    """Orbit phases of the waveform's switches (none for a smooth waveform)."""
-    if not isinstance(waveform, PiecewiseWaveform):
-        return ()
-    theta = np.asarray(waveform.switches)
-    s = np.concatenate([(theta + TWO_PI * j) / multiple for j in range(multiple)])
-    s = np.mod(s, TWO_PI)
-    return tuple(float(v) for v in np.sort(s[(s > 1e-14) & (s < TWO_PI - 1e-14)]))
-
-
-def _guess_states(owner: str, system: CollocationSystem, guess: Any, omega: float) -> np.ndarray:
-    """Unknowns from an orbit (collocation or harmonic balance) or a state array."""
-    s = system.s.ravel()
-    if isinstance(guess, CollocationOrbit):
-        return guess.states_at(s * system.multiple / omega).ravel()
-    if hasattr(guess, "dense") and hasattr(guess, "samples"):  # a harmonic-balance orbit
-        from membrane.periodic.harmonic import resample
-
-        n = 16 * guess.samples.size
-        _, lam, rate = guess.dense(n)
-        rows = [lam, rate]
-        if getattr(guess, "inelastic", None) is not None:
-            rows += [resample(r, n) for r in guess.inelastic]
-        grid = TWO_PI * np.arange(n + 1) / n
-        return np.stack([np.interp(s, grid, np.append(r, r[0])) for r in rows], axis=1).ravel()
-    try:
-        z = np.asarray(guess, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError(f"{owner}: guess must be an orbit or an array of states, got "
-                        f"{guess!r}") from None
-    if z.size != system.size or not np.all(np.isfinite(z)):
-        raise ValueError(f"{owner}: a guess array needs {system.size} finite states "
-                         f"(intervals x (degree + 1) x n_states), got shape {z.shape}")
-    return z.ravel()
-
-
-def _from_rest(owner: str, system: CollocationSystem, waveform: Any,
-               omega: float) -> tuple[np.ndarray, np.ndarray]:
-    """Newton from the rest state at the DC equilibrium, else natural continuation in ac."""
-    from membrane.actuator.equilibria import equilibria
-
-    mem = system.membrane
-    stable = [e.stretch for e in equilibria(mem, waveform.dc) if e.stable]
-    if not stable:
-        raise ValueError(f"{owner}: no stable equilibrium at phi_dc={waveform.dc:.6g} (beyond "
-                         "the snap-through voltage?)")
-    z = np.tile(mem.rest_state(stable[0]), system.m * (system.degree + 1))
-    out = system.newton(z, system.voltage(waveform), omega)
-    if out is not None:
-        return out
-    done, step = 0.0, 0.25
-    blocks = None
-    while done < 1.0:
-        trial = min(1.0, done + step)
-        out = system.newton(z, system.voltage(waveform.scaled(ac=trial * waveform.ac)), omega)
-        if out is None:
-            step *= 0.5
-            if step < 1e-3:
-                raise ValueError(
-                    f"{owner}: no periodic orbit connected to rest at omega={omega:.6g}: "
-                    f"continuation in phi_ac stopped at phi_ac={done * waveform.ac:.6g} (a "
-                    "fold: the membrane jumps or snaps through); pass a guess")
-            continue
-        (z, blocks), done, step = out, trial, min(2 * step, 0.5)
-    return z, blocks
-
-
-def _refined(system: CollocationSystem) -> CollocationSystem:
-    mid = 0.5 * (system.mesh[:-1] + system.mesh[1:])
-    pts = np.sort(np.concatenate([system.mesh, mid]))
-    return collocation_system(system.membrane, pts, system.degree, system.multiple)
 
 
 def collocation_orbit(
@@ -432,17 +427,17 @@ def collocation_orbit(
         raise ValueError(f"{owner}: floquet='monodromy' needs a smooth Waveform (CVODES); use "
                          "floquet='collocation' for a PiecewiseWaveform")
     system = collocation_system(membrane, mesh, degree, multiple,
-                                _breaks(waveform, multiple) if align else ())
+                                breaks(waveform, multiple) if align else ())
     phi = system.voltage(waveform)
     if guess is None:
-        z, blocks = _from_rest(owner, system, waveform, omega)
+        z, blocks = from_rest(owner, system, waveform, omega)
     else:
-        out = system.newton(_guess_states(owner, system, guess, omega), phi, omega)
+        out = system.newton(guess_states(owner, system, guess, omega), phi, omega)
         if out is None:
             raise ValueError(f"{owner}: Newton did not converge from the guess at "
                              f"omega={omega:.6g}")
         z, blocks = out
-    fine = _refined(system)
+    fine = refined(system)
     out = fine.newton(system.states_at(z, fine.s.ravel()).ravel(), fine.voltage(waveform), omega)
     keep = [i for i in range(system.n) if i != 1]  # stretch and inelastic stretches
     if out is None:

@@ -209,3 +209,18 @@ def test_two_forcing_periods_repeat_the_period_one_orbit(co):
     assert np.isclose(two.period, 2 * co.period)
     assert np.max(np.abs(two.states_at(t + co.period) - co.states_at(t))) < 1e-10
     assert np.max(np.abs(np.abs(two.multipliers) - np.abs(co.multipliers) ** 2)) < 1e-8
+
+
+def test_energy_balance_smooth_square_and_viscoelastic(co):
+    w, d = co.energy_balance()
+    assert d > 0 and abs(w - d) < 1e-8 * d
+    mem = m.CircularMembrane(m.Gent(Jm=138.8), chi=1.0, damping=0.2)
+    orb = m.collocation_orbit(mem, DC, AC, OMEGA, waveform=m.PiecewiseWaveform.square(DC, AC),
+                              mesh=20)
+    w, d = orb.energy_balance()
+    assert abs(w - d) < 1e-8 * d
+    visco = m.ViscoelasticMaterial(equilibrium=m.Gent(), branches=[(m.NeoHookean(), 1.0, 2.0)])
+    orb = m.collocation_orbit(m.CircularMembrane(visco, chi=1.0, damping=0.05), 0.2, 0.01, 2.0,
+                              mesh=32, degree=5)
+    w, d = orb.energy_balance()
+    assert abs(w - d) < 1e-8 * d
