@@ -41,6 +41,11 @@ def square_reference(mem: m.CircularMembrane, periods: int = 70) -> np.ndarray:
     return state
 
 
+def _balance(orbit: m.CollocationOrbit) -> float:
+    work, dissipated = orbit.energy_balance()
+    return abs(work - dissipated) / dissipated
+
+
 def run(out: pathlib.Path) -> list[tuple]:
     out = pathlib.Path(out)
     warnings.simplefilter("ignore", m.PeriodicAccuracyWarning)
@@ -89,6 +94,8 @@ def run(out: pathlib.Path) -> list[tuple]:
          float(abs(m.collocation_orbit(mem, DC, AC, OMEGA, waveform=square, mesh=20)
                    .states_at(0.0)[0, 0] - x_ref[0]))),
         ("square: same, uniform mesh of 33 missing the switches", "", None, uniform[-1]),
+        ("square: energy balance |input work - dissipated| / dissipated, m = 20", "", None,
+         _balance(m.collocation_orbit(mem, DC, AC, OMEGA, waveform=square, mesh=20))),
         ("square: HB error at H = 30 (truncated Fourier series)", "", None, hbe[-1]),
         ("square: HB observed order in H", "H = 10 -> 20", None, math.log2(hbe[1] / hbe[2])),
     ]
