@@ -86,10 +86,10 @@ _PUBLIC: dict[str, tuple[str, ...]] = {
     "membrane.periodic.orbit": (
         "PeriodicAccuracyWarning", "PeriodicOrbit", "periodic_orbit",
     ),
-    "membrane.periodic.piecewise": (
+    "membrane.actuator.piecewise": (
         "PiecewiseWaveform",
     ),
-    "membrane.periodic.waveform": (
+    "membrane.actuator.waveform": (
         "Waveform",
     ),
     "membrane.materials.hyperelastic": (

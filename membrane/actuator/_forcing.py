@@ -3,7 +3,7 @@
 Private.  Sampled voltages are piecewise-linear controls, one per output interval
 (casadi re-initialises CVODES wherever a control changes).
 
-A :class:`membrane.periodic.waveform.Waveform` at angular frequency Omega is
+A :class:`membrane.actuator.waveform.Waveform` at angular frequency Omega is
 ``phi(tau) = dc + ac * shape(Omega tau)``: a casadi expression of the time,
 so CVODES integrates ``x' = f(x, phi(tau))`` in one run over the output grid
 with fixed parameters ``p = [Omega, dc, ac]``.  Nothing is sampled or
@@ -29,7 +29,7 @@ import numpy as np
 from gyromembrane.units import UnitError, is_quantity, nondimensional
 from membrane._checks import real
 from membrane.actuator.membrane import CircularMembrane
-from membrane.periodic.waveform import Waveform
+from membrane.actuator.waveform import Waveform
 
 __all__: list[str] = []
 

@@ -3,7 +3,7 @@
 :func:`simulate` integrates ``x' = f(x, phi(tau))`` with casadi's CVODES
 interface in one call over the output grid; the voltage is piecewise linear
 between its samples (exact for a constant or a step held over the run).  A
-periodic voltage (a :class:`~membrane.periodic.waveform.Waveform` or DC + AC at
+periodic voltage (a :class:`~membrane.actuator.waveform.Waveform` or DC + AC at
 ``omega``) is a casadi expression of the time inside the ODE instead: one CVODES
 run with fixed parameters, no samples, no restart at the output points.
 
@@ -287,7 +287,7 @@ def simulate(
     membrane : CircularMembrane
         The actuator.
     phi : float, callable, array_like or Waveform
-        Voltage: a :class:`~membrane.periodic.waveform.Waveform` at ``omega``
+        Voltage: a :class:`~membrane.actuator.waveform.Waveform` at ``omega``
         (inside the ODE, exact; see ``omega``), a constant (step at tau = 0), a function
         ``phi(tau)`` sampled
         at the ``n_points`` output times, or samples on the uniform grid

@@ -12,9 +12,9 @@ from typing import Any
 
 import numpy as np
 
+from membrane.actuator.piecewise import PiecewiseWaveform
+from membrane.actuator.waveform import Waveform
 from membrane.periodic.collocation import CollocationSystem, collocation_system
-from membrane.periodic.piecewise import PiecewiseWaveform
-from membrane.periodic.waveform import Waveform
 
 __all__: list[str] = []
 

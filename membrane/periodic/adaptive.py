@@ -34,6 +34,7 @@ import numpy as np
 
 from membrane.actuator.continuation import ContinuationFold, continuation
 from membrane.actuator.membrane import CircularMembrane
+from membrane.actuator.waveform import Waveform
 from membrane.periodic.harmonic import (
     PARAMETERS,
     HarmonicSystem,
@@ -42,9 +43,8 @@ from membrane.periodic.harmonic import (
     tail_error,
 )
 from membrane.periodic.orbit import FloquetMethod, floquet_multipliers, rest_equilibrium
-from membrane.periodic.waveform import Waveform
 
-__all__ = ["GROWTH", "LIMIT", "STALL_STEPS", "BranchStopWarning", "Trace", "trace"]
+__all__ = ["GROWTH", "LIMIT", "STALL_STEPS", "BranchStopWarning"]  # Trace, trace: internal
 
 #: Truncation error at which a branch stops when H is at its cap.
 LIMIT = 1e-4

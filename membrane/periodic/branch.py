@@ -24,6 +24,7 @@ import numpy as np
 
 from membrane._checks import integer
 from membrane.actuator.membrane import CircularMembrane
+from membrane.actuator.waveform import Waveform
 from membrane.periodic import _inputs as inp
 from membrane.periodic.adaptive import (
     LIMIT,
@@ -46,7 +47,6 @@ from membrane.periodic.orbit import (
     periodic_orbit,
 )
 from membrane.periodic.viscous_branch import viscous_branch
-from membrane.periodic.waveform import Waveform
 
 __all__ = ["BranchPoint", "Parameter", "ResponseBranch", "continue_orbit", "frequency_response"]
 

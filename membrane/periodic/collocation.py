@@ -35,8 +35,8 @@ import casadi as ca
 import numpy as np
 
 from membrane.actuator.membrane import CircularMembrane
-from membrane.periodic.piecewise import PiecewiseWaveform
-from membrane.periodic.waveform import Waveform
+from membrane.actuator.piecewise import PiecewiseWaveform
+from membrane.actuator.waveform import Waveform
 
 __all__ = ["CollocationSystem", "collocation_system", "gauss_scheme", "mesh_points"]
 

@@ -18,6 +18,8 @@ import numpy as np
 
 from membrane._checks import integer
 from membrane.actuator.membrane import CircularMembrane
+from membrane.actuator.piecewise import PiecewiseWaveform
+from membrane.actuator.waveform import Waveform
 from membrane.periodic import _inputs as inp
 from membrane.periodic._accuracy import STABILITY_TOL, PeriodicAccuracyWarning
 from membrane.periodic._collocation_start import breaks, from_rest, guess_states, refined
@@ -27,8 +29,6 @@ from membrane.periodic.collocation import (
     CollocationSystem,
     collocation_system,
 )
-from membrane.periodic.piecewise import PiecewiseWaveform
-from membrane.periodic.waveform import Waveform
 
 __all__ = ["CollocationOrbit", "collocation_orbit"]
 

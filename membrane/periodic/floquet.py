@@ -69,7 +69,7 @@ def flow_function(membrane: CircularMembrane, cos: tuple[float, ...], sin: tuple
     >>> bool(abs(float(xf[0]) - mem.prestretch) < 1e-12)
     True
     """
-    from membrane.periodic.waveform import Waveform
+    from membrane.actuator.waveform import Waveform
 
     shape = Waveform(0.0, 1.0, cos=cos, sin=sin)
     dim = membrane.n_states  # [lam, lam'] plus the inelastic stretches of a viscoelastic one
@@ -250,7 +250,7 @@ def magnus_monodromy(system: HarmonicSystem, waveform_shape: Any, lam: np.ndarra
     --------
     >>> import membrane as m
     >>> from membrane.periodic.harmonic import harmonic_system
-    >>> from membrane.periodic.waveform import Waveform
+    >>> from membrane.actuator.waveform import Waveform
     >>> mem = m.CircularMembrane(m.NeoHookean(), chi=1.0, damping=0.1)
     >>> hs = harmonic_system(mem, (1.0,), (), 4, 1)
     >>> M = magnus_monodromy(hs, Waveform(0, 0), np.full(9, mem.prestretch), np.array([1.0, 0, 0]))
@@ -296,7 +296,7 @@ def _mapped_jacobian(system: HarmonicSystem, count: int) -> ca.Function:
 @functools.lru_cache(maxsize=32)
 def _strobe_function(membrane: CircularMembrane, cos: tuple[float, ...], sin: tuple[float, ...],
                      periods: int) -> ca.Function:
-    from membrane.periodic.waveform import Waveform
+    from membrane.actuator.waveform import Waveform
 
     shape = Waveform(0.0, 1.0, cos=cos, sin=sin)
     x, q, s = ca.SX.sym("x", membrane.n_states), ca.SX.sym("q", 3), ca.SX.sym("s")
@@ -338,7 +338,7 @@ def stroboscopic(membrane: CircularMembrane, waveform: Any, omega: float, x0: An
     Examples
     --------
     >>> import membrane as m
-    >>> from membrane.periodic.waveform import Waveform
+    >>> from membrane.actuator.waveform import Waveform
     >>> mem = m.CircularMembrane(m.NeoHookean(), chi=1.0, damping=0.1)
     >>> x = stroboscopic(mem, Waveform(0.0, 0.0), 1.0, [mem.prestretch, 0.0], 3)
     >>> bool(np.allclose(x[0], mem.prestretch))

@@ -103,7 +103,7 @@ class HarmonicSystem:
         The actuator.
     cos, sin : tuple of float
         Fourier coefficients of the waveform shape (see
-        :class:`membrane.periodic.waveform.Waveform`).
+        :class:`membrane.actuator.waveform.Waveform`).
     harmonics : int
         Harmonics H of the orbit (``N = 2H + 1`` samples).
     multiple : int
@@ -119,7 +119,7 @@ class HarmonicSystem:
 
     def __init__(self, membrane: CircularMembrane, cos: tuple[float, ...],
                  sin: tuple[float, ...], harmonics: int, multiple: int) -> None:
-        from membrane.periodic.waveform import Waveform
+        from membrane.actuator.waveform import Waveform
 
         self.membrane = membrane
         self.harmonics = harmonics

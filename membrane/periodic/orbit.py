@@ -20,6 +20,7 @@ import numpy as np
 from membrane._checks import integer
 from membrane.actuator.continuation import continuation
 from membrane.actuator.membrane import CircularMembrane
+from membrane.actuator.waveform import Waveform
 from membrane.periodic import _inputs as inp
 from membrane.periodic._accuracy import STABILITY_TOL, PeriodicAccuracyWarning
 from membrane.periodic.floquet import hill_multipliers, magnus_monodromy, monodromy
@@ -31,7 +32,6 @@ from membrane.periodic.harmonic import (
 )
 from membrane.periodic.viscous import branch_dissipation, viscous_system
 from membrane.periodic.viscous_orbit import solve_orbit
-from membrane.periodic.waveform import Waveform
 
 __all__ = [
     "FLOQUET_METHODS", "FloquetMethod", "PeriodicAccuracyWarning", "PeriodicOrbit",
@@ -422,7 +422,7 @@ def periodic_orbit(
     method : {"harmonic", "collocation"}
         Harmonic balance (``harmonics``) or Gauss collocation in time (``mesh``,
         ``degree``; :func:`membrane.periodic.collocation_orbit.collocation_orbit`, which
-        also takes a :class:`~membrane.periodic.piecewise.PiecewiseWaveform`).
+        also takes a :class:`~membrane.actuator.piecewise.PiecewiseWaveform`).
     mesh, degree : int
         Mesh intervals and Gauss points per interval of collocation (ignored by
         harmonic balance).

@@ -101,7 +101,7 @@ class ViscousHarmonicSystem:
 
     def __init__(self, membrane: CircularMembrane, cos: tuple[float, ...],
                  sin: tuple[float, ...], harmonics: int, multiple: int) -> None:
-        from membrane.periodic.waveform import Waveform
+        from membrane.actuator.waveform import Waveform
 
         check_viscous("ViscousHarmonicSystem", membrane)
         self.membrane = membrane

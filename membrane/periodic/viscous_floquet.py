@@ -127,7 +127,7 @@ def magnus_monodromy(system: ViscousHarmonicSystem, z: np.ndarray, q: np.ndarray
     c = coefficients(lam)
     rows = [np.real(e @ c), w * np.real(e @ (1j * k * c))]
     rows += [np.real(e @ coefficients(r)) for r in xi]
-    from membrane.periodic.waveform import Waveform
+    from membrane.actuator.waveform import Waveform
 
     wf = Waveform(0.0, 1.0, cos=system.cos, sin=system.sin)
     phi = q[1] + q[2] * np.asarray(wf.shape(system.multiple * s), dtype=float)

@@ -138,7 +138,7 @@ def solve_orbit(owner: str, membrane: CircularMembrane, waveform: Any, omega: fl
     Examples
     --------
     >>> import membrane as m
-    >>> from membrane.periodic.waveform import Waveform
+    >>> from membrane.actuator.waveform import Waveform
     >>> v = m.ViscoelasticMaterial(equilibrium=m.Gent(), branches=[(m.NeoHookean(), 1.0, 2.0)])
     >>> mem = m.CircularMembrane(v, chi=1.0, damping=0.05)
     >>> vs, z, rho, d = solve_orbit("f", mem, Waveform(0.2, 0.01), 2.0, 6, 1, None, "monodromy")

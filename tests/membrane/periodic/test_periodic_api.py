@@ -145,13 +145,16 @@ def test_unknown_keyword_raises_type_error(fn):
         fn(MEM, 0.2, not_an_option=1)
 
 
-MODULES = ["waveform", "harmonic", "floquet", "orbit", "branch", "doubling", "backbone",
-           "boundary", "plot"]
+MODULES = ["membrane.actuator.waveform", "membrane.actuator.piecewise"] + [
+    f"membrane.periodic.{mod}" for mod in (
+        "harmonic", "floquet", "orbit", "branch", "adaptive", "doubling", "backbone",
+        "boundary", "plot", "collocation", "collocation_orbit", "viscous", "viscous_floquet",
+        "viscous_orbit", "viscous_branch")]
 
 
 def _public():
     for mod in MODULES:
-        module = importlib.import_module(f"membrane.periodic.{mod}")
+        module = importlib.import_module(mod)
         for name in module.__all__:
             obj = getattr(module, name)
             if getattr(obj, "__module__", None) != module.__name__ or not callable(obj):

@@ -4,7 +4,7 @@
 phases.  Its Fourier series converges like 1/k, so harmonic balance converges only
 algebraically; orthogonal collocation (:mod:`membrane.periodic.collocation`) puts
 mesh points at the switches and keeps its order.  :meth:`PiecewiseWaveform.fourier`
-gives the truncated series as a :class:`membrane.periodic.waveform.Waveform` for
+gives the truncated series as a :class:`membrane.actuator.waveform.Waveform` for
 harmonic balance.
 """
 
@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from membrane._checks import finite_array, integer, real
-from membrane.periodic.waveform import Waveform
+from membrane.actuator.waveform import Waveform
 
 __all__ = ["PiecewiseWaveform"]
 
