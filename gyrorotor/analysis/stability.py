@@ -10,6 +10,7 @@ flutter bubbles found from Krein signatures; see :mod:`gyrorotor.analysis.region
 
 from __future__ import annotations
 
+import os
 import sys
 import warnings
 from collections.abc import Sequence
@@ -40,12 +41,14 @@ from gyrorotor.model.params import BeamTipBody, PhysicalityWarning
 from gyrorotor.model.units import speed_values
 
 __all__ = [
+    "CHUNKS_PER_WORKER",
     "PARAMETERS",
     "Parameter",
     "StabilityMap",
     "StabilityRegions",
     "stability_map",
     "stability_regions",
+    "value_blocks",
 ]
 
 Parameter = Literal["alpha", "kappa", "mu", "eta", "d", "nu11", "nu22"]
@@ -303,6 +306,59 @@ def _one_value(
         raise ValueError(f"stability_map at {parameter}={value!r}: {exc}") from None
 
 
+CHUNKS_PER_WORKER = 3  # contiguous blocks of map values per pool worker
+
+
+def _values_block(
+    params: BeamTipBody,
+    parameter: str,
+    values: tuple[float, ...],
+    *args,
+) -> list[StabilityRegions]:
+    """One pool task: the regions of a contiguous block of map values, in order."""
+    return [_one_value(params, parameter, v, *args) for v in values]
+
+
+def _workers(executor: Executor) -> int:
+    """Worker count of ``executor`` (its ``_max_workers``, else the CPU count)."""
+    count = getattr(executor, "_max_workers", None)
+    if not isinstance(count, int) or count < 1:
+        count = os.cpu_count() or 1
+    return count
+
+
+def value_blocks(values: np.ndarray, workers: int) -> list[tuple[float, ...]]:
+    """Split map ``values`` into contiguous blocks, ``CHUNKS_PER_WORKER`` per worker.
+
+    One task per value pays the pool's per-task cost (pickling the
+    parameters and the result, a round trip to the worker) once per value; a
+    single block per worker leaves one worker idle while the other finishes
+    a slow block.  A few contiguous blocks per worker balance the load and
+    keep the values of a task next to each other.  The blocks differ in size
+    by at most one value.
+
+    Parameters
+    ----------
+    values : ndarray
+        Map values, in order.
+    workers : int
+        Pool workers.
+
+    Returns
+    -------
+    list of tuple of float
+        The blocks, in order; concatenated they are ``values``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> value_blocks(np.arange(8.0), 2)
+    [(0.0, 1.0), (2.0, 3.0), (4.0,), (5.0,), (6.0,), (7.0,)]
+    """
+    blocks = min(values.size, CHUNKS_PER_WORKER * max(1, int(workers)))
+    return [tuple(float(v) for v in b) for b in np.array_split(values, blocks)]
+
+
 @single_threaded_pool
 def stability_map(
     system: BeamTipBody,
@@ -339,7 +395,8 @@ def stability_map(
     branches : int
         Branches compared for hidden flutter bubbles (see :func:`stability_regions`).
     executor : concurrent.futures.Executor, optional
-        Runs the values in parallel; the result does not depend on it.
+        Runs the values in parallel, in contiguous blocks (:func:`value_blocks`,
+        ``CHUNKS_PER_WORKER`` per worker); the result does not depend on it.
     progress : bool, optional
         tqdm progress bar over the values; by default only on a terminal.
     tol : float or None
@@ -397,12 +454,14 @@ def stability_map(
                     bar.update(1)
         else:
             futures = [
-                executor.submit(_one_value, system, parameter, float(v), *args) for v in vals
+                executor.submit(_values_block, system, parameter, block, *args)
+                for block in value_blocks(vals, _workers(executor))
             ]
             for f in futures:
-                results.append(f.result())
+                block_results = f.result()
+                results += block_results
                 if bar is not None:
-                    bar.update(1)
+                    bar.update(len(block_results))
     finally:
         if bar is not None:
             bar.close()
