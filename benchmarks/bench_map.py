@@ -1,7 +1,7 @@
 """Process-pool speed-up of a stability map (issue 14: >= 1.7x with 2 workers above 10 s).
 
 A map of ``alpha`` over P values (asymmetric preset, n = 12, 40 speeds on 0..40) is run
-side by side in one process:
+side by side in one process, interleaved ``REPEAT`` times (best time of each):
 
 - serial;
 - one pool task per value (what ``stability_map`` did before; ``--per-value``);
@@ -35,6 +35,7 @@ from gyrorotor.analysis.stability import _one_value, stability_map  # noqa: E402
 SPEEDS = np.linspace(0.0, 40.0, 40)
 N = 12
 WORKERS = 2
+REPEAT = 2  # interleaved repetitions; the best time of each variant counts
 
 
 def _same(a, b) -> bool:
@@ -52,31 +53,35 @@ def _per_value(ex: ProcessPoolExecutor, values: np.ndarray) -> list:
     return [f.result() for f in futures]
 
 
-def run(size: int, per_value: bool) -> None:
+def run(size: int, per_value: bool, repeat: int) -> None:
+    """Serial and pooled runs interleaved ``repeat`` times; the best time of each is kept."""
     values = np.linspace(1.0, 3.0, size)
     load0 = os.getloadavg()[0]
-    t0 = time.perf_counter()
-    serial = stability_map(ASYMMETRIC, "alpha", values, SPEEDS, n=N)
-    t_serial = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    with ProcessPoolExecutor(WORKERS) as ex:  # fresh pool: start-up included
-        cold = stability_map(ASYMMETRIC, "alpha", values, SPEEDS, n=N, executor=ex)
-        t_cold = time.perf_counter() - t0
+    best = {"serial": np.inf, "warm": np.inf, "cold": np.inf, "old": np.inf}
+    same = True
+    for _ in range(repeat):
         t0 = time.perf_counter()
-        warm = stability_map(ASYMMETRIC, "alpha", values, SPEEDS, n=N, executor=ex)
-        t_warm = time.perf_counter() - t0
-        t_old = float("nan")
-        if per_value:
+        serial = stability_map(ASYMMETRIC, "alpha", values, SPEEDS, n=N)
+        best["serial"] = min(best["serial"], time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        with ProcessPoolExecutor(WORKERS) as ex:  # fresh pool: start-up included
+            cold = stability_map(ASYMMETRIC, "alpha", values, SPEEDS, n=N, executor=ex)
+            best["cold"] = min(best["cold"], time.perf_counter() - t0)
             t0 = time.perf_counter()
-            old = _per_value(ex, values)
-            t_old = time.perf_counter() - t0
-            if [r.regions for r in old] != [r.regions for r in serial.results]:
-                print("  per-value results differ from serial!")
-    same = _same(serial, cold) and _same(serial, warm)
-    print(f"map of {size:3d} values: serial {t_serial:6.2f} s | chunked pool warm "
-          f"{t_warm:6.2f} s ({t_serial / t_warm:4.2f}x), fresh pool {t_cold:6.2f} s "
-          f"({t_serial / t_cold:4.2f}x)"
-          + (f" | per-value tasks {t_old:6.2f} s ({t_serial / t_old:4.2f}x)" if per_value else "")
+            warm = stability_map(ASYMMETRIC, "alpha", values, SPEEDS, n=N, executor=ex)
+            best["warm"] = min(best["warm"], time.perf_counter() - t0)
+            if per_value:
+                t0 = time.perf_counter()
+                old = _per_value(ex, values)
+                best["old"] = min(best["old"], time.perf_counter() - t0)
+                same = same and [r.regions for r in old] == [r.regions for r in serial.results]
+        same = same and _same(serial, cold) and _same(serial, warm)
+    t = best
+    print(f"map of {size:3d} values: serial {t['serial']:6.2f} s | chunked pool warm "
+          f"{t['warm']:6.2f} s ({t['serial'] / t['warm']:4.2f}x), fresh pool {t['cold']:6.2f} s "
+          f"({t['serial'] / t['cold']:4.2f}x)"
+          + (f" | per-value tasks {t['old']:6.2f} s ({t['serial'] / t['old']:4.2f}x)"
+             if per_value else "")
           + f" | identical: {same} | load {load0:.1f}-{os.getloadavg()[0]:.1f}", flush=True)
 
 
@@ -86,4 +91,4 @@ if __name__ == "__main__":
     print(f"stability map (alpha, ASYMMETRIC, n = {N}, {SPEEDS.size} speeds), "
           f"{WORKERS} workers on {os.cpu_count()} cores")
     for size in sizes:
-        run(size, "--per-value" in sys.argv)
+        run(size, "--per-value" in sys.argv, REPEAT)
