@@ -19,9 +19,17 @@ constant in W; this module finds its pieces from a grid of speeds:
   two bisection points more than ``WIDE`` apart) leaves both end states
   equal.  Two stable branches of opposite Krein signature must then have
   passed each other, so the sequence of signatures in frequency order
-  differs between the ends.  Such intervals are halved (eigenvectors needed)
-  until a speed inside the bubble is found or they are narrower than
-  ``BUBBLE_TOL``.
+  differs between the ends.  When the two sequences differ by one swapped
+  pair, the crossing of that pair is localised by Illinois regula falsi on
+  the signed gap ``w(+) - w(-)`` of the two branches (linear through a
+  crossing; a bisection step wherever the pair cannot be identified), until a
+  speed inside the bubble is found or the bracket of the crossing is narrower
+  than ``BUBBLE_TOL``.  Every trial speed is classified by its own state and
+  signature sequence, so the gap only chooses where to cut.
+- The work is budgeted: a cell may use ``BUDGET + PER_EVENT`` times the
+  boundaries and crossings it has found so far, and the cells of one search
+  together the same (cells beyond it are not refined; a warning names them).
+  The solve count thus grows at most linearly with what is found.
 
 The functions here are pure and picklable, so cells can be refined in
 parallel by any ``concurrent.futures.Executor``.
@@ -53,6 +61,7 @@ __all__ = [
     "BUBBLE_TOL",
     "BUDGET",
     "DELTA",
+    "PER_EVENT",
     "SLOPE",
     "TOL",
     "WIDE",
@@ -72,7 +81,8 @@ DELTA = 1e-8  # offset from a critical speed at which the state is evaluated
 BUBBLE_TOL = 1e-3  # narrowest cell searched for a hidden flutter bubble
 SLOPE = 3.0  # bound on |d omega / d W| of a fluttering pair (plus a sqrt term)
 WIDE = 0.05  # bisection halves wider than this are searched for hidden bubbles too
-BUDGET = 500  # eigen-solves one cell may use (typical cells need 10-110)
+BUDGET = 500  # eigen-solves a search may use before it has found anything
+PER_EVENT = 40  # further solves allowed per boundary or crossing found (one needs about 5-15)
 
 
 @dataclass(frozen=True)
@@ -166,6 +176,19 @@ class Cell:
     hidden: bool = False  # equal flutter states whose fluttering frequencies do not connect
 
 
+def _ordered(spectrum, fmax: float) -> tuple[tuple[int, ...], np.ndarray]:
+    """Krein signatures of the stable branches below ``fmax`` and all stable frequencies.
+
+    Both in frequency order; the signatures are those of the first frequencies.
+    """
+    k = spectrum.krein
+    w = spectrum.eigenvalues.imag
+    stable = k != 0
+    order = np.argsort(w[stable], kind="stable")
+    w, k = w[stable][order], k[stable][order]
+    return tuple(int(v) for v in k[w <= fmax]), w
+
+
 def krein_sequence(model: Discretisation, spectrum, fmax: float) -> tuple[int, ...]:
     """Krein signatures of the stable branches below ``fmax``, in frequency order.
 
@@ -190,10 +213,7 @@ def krein_sequence(model: Discretisation, spectrum, fmax: float) -> tuple[int, .
     >>> krein_sequence(model, solve(model, 1.0), 20.0)
     (1, 1, 1, 1)
     """
-    k = spectrum.krein
-    w = spectrum.eigenvalues.imag
-    keep = (k != 0) & (w <= fmax)
-    return tuple(int(v) for v in k[keep][np.argsort(w[keep], kind="stable")])
+    return _ordered(spectrum, fmax)[0]
 
 
 def flutter_frequencies(rep: np.ndarray) -> np.ndarray:
@@ -234,7 +254,28 @@ def _connected(fa: np.ndarray, fb: np.ndarray, width: float) -> bool:
 
 
 class _Exhausted(Exception):
-    """A cell used up its BUDGET of eigen-solves."""
+    """A cell used up its budget of eigen-solves."""
+
+
+def _swapped_pair(sx: tuple[int, ...], sy: tuple[int, ...]) -> int | None:
+    """How the signature sequences ``sx`` and ``sy`` differ, when simply.
+
+    ``k >= 0``: ``sy`` is ``sx`` with the opposite signatures k, k+1 swapped (two
+    branches cross).  ``-1 - k``: one sequence is the other with one more branch
+    at the top, number k (it crosses the frequency cut ``fmax``).  Else None.
+    """
+    if sx == sy:
+        return None
+    short, long_ = sorted((sx, sy), key=len)
+    if len(long_) == len(short) + 1 and long_[: len(short)] == short:
+        return -1 - len(short)
+    if len(sx) != len(sy):
+        return None
+    k = next(i for i, (a, b) in enumerate(zip(sx, sy, strict=True)) if a != b)
+    if k + 1 >= len(sx) or sx[k] == sx[k + 1]:
+        return None
+    swapped = sx[:k] + (sx[k + 1], sx[k]) + sx[k + 2 :]
+    return k if swapped == sy else None
 
 
 class _Refiner:
@@ -243,6 +284,8 @@ class _Refiner:
     def __init__(self, model: Discretisation, fmax: float, cell: tuple[float, float]) -> None:
         self.model, self.fmax, self.cell = model, fmax, cell
         self.solves = 0
+        self.events = 0  # boundaries and crossings found; each raises the budget by PER_EVENT
+        self._freqs: dict[float, np.ndarray] = {}
         self._states: dict[float, Status] = {}
         self._seqs: dict[float, tuple[int, ...]] = {}
         self._flutter: dict[float, np.ndarray] = {}
@@ -257,8 +300,12 @@ class _Refiner:
 
     def _count(self) -> None:
         self.solves += 1
-        if self.solves > BUDGET:
+        if self.solves > BUDGET + PER_EVENT * self.events:
             raise _Exhausted()
+
+    def found(self, speed: float, before: Status, after: Status, critical: bool) -> Transition:
+        self.events += 1
+        return Transition(speed, before, after, critical)
 
     def state(self, x: float) -> Status:
         if x not in self._states:
@@ -272,8 +319,24 @@ class _Refiner:
             self._states.setdefault(x, spec.status)
             # spec.eigenvalues are the representatives lam[half(lam)]
             self._flutter.setdefault(x, flutter_frequencies(spec.eigenvalues))
-            self._seqs[x] = krein_sequence(self.model, spec, self.fmax)
+            self._seqs[x], self._freqs[x] = _ordered(spec, self.fmax)
         return self._seqs[x]
+
+    def gap(self, x: float, k: int) -> float | None:
+        """Signed gap at ``x`` of the event ``k`` of :func:`_swapped_pair`.
+
+        ``w(+) - w(-)`` of the opposite-signature pair at order k, k+1, or
+        ``w_k - fmax`` of the branch crossing the frequency cut (k < 0).
+        """
+        seq, w = self.seq(x), self._freqs.get(x)
+        if w is None:
+            return None
+        if k < 0:
+            top = -1 - k
+            return float(w[top] - self.fmax) if top < w.size else None
+        if k + 1 >= len(seq) or seq[k] == seq[k + 1]:
+            return None
+        return float(seq[k] * (w[k] - w[k + 1]))
 
     def flutter(self, x: float) -> np.ndarray:
         if x not in self._flutter:
@@ -288,14 +351,14 @@ class _Refiner:
         if not deep or y - x <= BUBBLE_TOL:
             return []
         if self.seq(x) != self.seq(y):
-            return self.bubble(x, y, sx)
+            return self.crossing(x, y, sx)
         if sx.flutter and not _connected(self.flutter(x), self.flutter(y), y - x):
-            return self.bubble(x, y, sx, hidden=True)
+            return self.bubble(x, y, sx)
         return []
 
     def bisect(self, x: float, y: float, sx: Status, sy: Status) -> list:
         if y - x <= _width(y):
-            return [Transition(0.5 * (x + y), sx, sy, False)]
+            return [self.found(0.5 * (x + y), sx, sy, False)]
         if sx.divergence == sy.divergence and abs(sx.flutter - sy.flutter) == 1:
             return self.coalescence(x, y, sx, sy)
         m = 0.5 * (x + y)
@@ -362,10 +425,49 @@ class _Refiner:
                 if side == 1 and fx is not None:
                     fx *= 0.5
                 side = 1
-        return out + [Transition(0.5 * (x + y), sx, sy, False)]
+        return out + [self.found(0.5 * (x + y), sx, sy, False)]
 
-    def bubble(self, x: float, y: float, s: Status, hidden: bool = False) -> list:
-        """Halve ``[x, y]`` (equal end states ``s``) towards where the ends disagree."""
+    def crossing(self, x: float, y: float, s: Status) -> list:
+        """Equal end states ``s``, different signature sequences: where the branches pass.
+
+        When the sequences differ by one swapped opposite-signature pair, Illinois
+        regula falsi on its signed gap (:meth:`gap`) picks each trial speed,
+        kept ``0.45 BUBBLE_TOL`` inside the bracket so that a converged estimate
+        closes the bracket from the other side; otherwise the bracket is halved.
+        A trial speed with another state lies in a flutter bubble, whose ends are
+        then bisected; one whose sequence equals neither end splits the search.
+        """
+        k = _swapped_pair(self.seq(x), self.seq(y))
+        fx = self.gap(x, k) if k is not None else None
+        fy = self.gap(y, k) if k is not None else None
+        side, margin = 0, 0.45 * BUBBLE_TOL
+        while y - x > BUBBLE_TOL:
+            usable = fx is not None and fy is not None and fx * fy < 0
+            m = y - fy * (y - x) / (fy - fx) if usable else 0.5 * (x + y)
+            m = min(max(m, x + margin), y - margin)
+            qm = self.seq(m)  # one solve with vectors: state, sequence and gap
+            sm = self.state(m)
+            if sm != s:
+                return self.bisect(x, m, s, sm) + self.bisect(m, y, sm, s)
+            left, right = qm != self.seq(x), qm != self.seq(y)
+            if left and right:  # another pair, or several crossings: search both parts
+                return self.crossing(x, m, s) + self.crossing(m, y, s)
+            fm = self.gap(m, k) if k is not None else None
+            if right:
+                x, fx = m, fm
+                if side == -1 and fy is not None:
+                    fy *= 0.5  # Illinois: the end kept twice is down-weighted
+                side = -1
+            else:
+                y, fy = m, fm
+                if side == 1 and fx is not None:
+                    fx *= 0.5
+                side = 1
+        self.events += 1  # a located crossing without coalescence
+        return []
+
+    def bubble(self, x: float, y: float, s: Status) -> list:
+        """Halve ``[x, y]`` (equal flutter states ``s``) towards where the frequencies jump."""
         if y - x <= BUBBLE_TOL:
             return []
         m = 0.5 * (x + y)
@@ -374,17 +476,17 @@ class _Refiner:
             return self.bisect(x, m, s, sm) + self.bisect(m, y, sm, s)
         out = []
         for a, b in ((x, m), (m, y)):
-            if hidden:
-                if not _connected(self.flutter(a), self.flutter(b), b - a):
-                    out += self.bubble(a, b, s, hidden=True)
-            elif self.seq(a) != self.seq(b):
+            if not _connected(self.flutter(a), self.flutter(b), b - a):
                 out += self.bubble(a, b, s)
         return out
 
 
 def refine_cell(
-    model: Discretisation, cell: Cell, sequences: tuple[tuple[int, ...], tuple[int, ...]]
-) -> tuple[list[Transition], int]:
+    model: Discretisation,
+    cell: Cell,
+    sequences: tuple[tuple[int, ...], tuple[int, ...]],
+    frequencies: tuple[np.ndarray, np.ndarray] | None = None,
+) -> tuple[list[Transition], int, bool, int]:
     """All state changes inside ``cell`` and the number of eigen-solves used.
 
     Parameters
@@ -395,14 +497,20 @@ def refine_cell(
         Grid cell with its end states and critical speeds.
     sequences : (tuple of int, tuple of int)
         Krein signature sequences (:func:`krein_sequence`) at the two ends.
+    frequencies : (ndarray, ndarray), optional
+        The frequencies of the stable branches at the two ends, in frequency
+        order (the first ones are those of ``sequences``); they let the first
+        step of a crossing search be a regula falsi step.
 
     Returns
     -------
     transitions : list of Transition
     solves : int
     exhausted : bool
-        True when the cell used up its ``BUDGET`` of eigen-solves; the
-        transitions are then incomplete.
+        True when the cell used up its budget (``BUDGET + PER_EVENT`` per
+        event found) of eigen-solves; the transitions are then incomplete.
+    events : int
+        Boundaries and crossings found.
 
     Examples
     --------
@@ -419,6 +527,8 @@ def refine_cell(
     r = _Refiner(model, cell.fmax, (cell.start, cell.end))
     r._states.update({cell.start: cell.before, cell.end: cell.after})
     r._seqs.update({cell.start: sequences[0], cell.end: sequences[1]})
+    if frequencies is not None:
+        r._freqs.update({cell.start: frequencies[0], cell.end: frequencies[1]})
     out: list[Transition] = []
     try:
         # breakpoints: the critical speeds, with the states just either side
@@ -429,16 +539,16 @@ def refine_cell(
                 continue  # too close to a neighbour: leave it to bisection
             s_lo, s_hi = r.state(lo), r.state(hi)
             if s_lo != s_hi:
-                out.append(Transition(float(c), s_lo, s_hi, True))
+                out.append(r.found(float(c), s_lo, s_hi, True))
             points += [(lo, s_lo), (hi, s_hi)]
         points.append((cell.end, cell.after))
         for (x, sx), (y, sy) in zip(points[0::2], points[1::2], strict=True):
             out += r.piece(x, y, sx, sy)
     except _Exhausted:
         out.sort(key=lambda t: t.speed)
-        return out, r.solves, True
+        return out, r.solves, True, r.events
     out.sort(key=lambda t: t.speed)
-    return out, r.solves, False
+    return out, r.solves, False, r.events
 
 
 def pieces(
@@ -574,34 +684,47 @@ def find_transitions(
         inside = tuple(float(c) for c in critical if a < c < b)
         sa, sb = spectra[k].status, spectra[k + 1].status
         fmax = _cut(spectra[k], spectra[k + 1], count)
-        seqs = (
-            krein_sequence(model, spectra[k], fmax),
-            krein_sequence(model, spectra[k + 1], fmax),
-        )
-        suspect = sa == sb and not inside and seqs[0] != seqs[1]
+        (qa, wa), (qb, wb) = _ordered(spectra[k], fmax), _ordered(spectra[k + 1], fmax)
+        suspect = sa == sb and not inside and qa != qb
         hidden = False
         if sa == sb and sa.flutter > 0 and not inside:
             fa = flutter_frequencies(spectra[k].eigenvalues)
             fb = flutter_frequencies(spectra[k + 1].eigenvalues)
             hidden = not _connected(fa, fb, b - a)
         if sa != sb or inside or suspect or hidden:
-            tasks.append((Cell(a, b, sa, sb, inside, suspect, fmax, hidden), seqs))
-    if executor is None:
-        results = [refine_cell(model, cell, seqs) for cell, seqs in tasks]
-    else:
-        futures = [executor.submit(refine_cell, model, cell, seqs) for cell, seqs in tasks]
-        results = [f.result() for f in futures]
-    found = [t for trans, _, _ in results for t in trans]
-    exhausted = [cell for (cell, _), (_, _, ex) in zip(tasks, results, strict=True) if ex]
+            tasks.append((Cell(a, b, sa, sb, inside, suspect, fmax, hidden), (qa, qb), (wa, wb)))
+    results = []
+    if executor is None:  # stop as soon as the search-wide budget is used up
+        for cell, seqs, freqs in tasks:
+            if _over_budget(results):
+                break
+            results.append(refine_cell(model, cell, seqs, freqs))
+    else:  # the same cells are kept as in a serial run (the rest is discarded)
+        futures = [executor.submit(refine_cell, model, *task) for task in tasks]
+        for f in futures:
+            if _over_budget(results):
+                f.cancel()
+                continue
+            results.append(f.result())
+    found = [t for r in results for t in r[0]]
+    exhausted = [task[0] for task, r in zip(tasks, results, strict=False) if r[2]]
+    exhausted += [task[0] for task in tasks[len(results):]]
     if exhausted:
         where = ", ".join(f"[{c.start:.9g}, {c.end:.9g}]" for c in exhausted[:5])
         warnings.warn(
             f"stability regions are incomplete in {len(exhausted)} speed cell(s) ({where}): "
-            f"refining each needed more than BUDGET={BUDGET} eigen-solves, because the "
+            f"the refinement used up its work budget (BUDGET={BUDGET} eigen-solves plus "
+            f"PER_EVENT={PER_EVENT} per boundary found, per cell and in all), because the "
             "stability state or the Krein signatures change too often there (a dense, "
             "unconverged spectrum, or round-off far beyond the speeds the discretisation "
             "resolves); use a finer speed grid, a smaller speed range or a larger n",
             ConvergenceWarning,
             stacklevel=4,
         )
-    return found, sum(c for _, c, _ in results)
+    return found, sum(r[1] for r in results)
+
+
+def _over_budget(results: list) -> bool:
+    """Have the cells refined so far used more than ``BUDGET + PER_EVENT`` per event?"""
+    solves = sum(r[1] for r in results)
+    return solves > BUDGET + PER_EVENT * sum(r[3] for r in results)
