@@ -304,7 +304,10 @@ class _Refiner:
             raise _Exhausted()
 
     def found(self, speed: float, before: Status, after: Status, critical: bool) -> Transition:
-        self.events += 1
+        # a change located only to the float spacing (speeds beyond ~1e8, where the state
+        # flickers with round-off) is not resolved, so it does not raise the budget
+        if critical or _width(speed) <= TOL:
+            self.events += 1
         return Transition(speed, before, after, critical)
 
     def state(self, x: float) -> Status:
