@@ -7,11 +7,13 @@
 2. Process-pool speed-up (2 workers) for a 40-value stability map (alpha, n = 10, 0..40).
 3. The README default sweep (asymmetric, 0..60 in 0.5, n = 25) against the bare
    eigenvalue loop over the same grid, with its solve count (issue 14: within 3x).
-4. ``--pathological``: solve counts of the two cases of issue 14 (0..1000 in 10 at
-   n = 25; kappa = 1e-3 with 81 speeds), printed next to the counts before.
+4. ``--pathological``: solve counts of the two cases of issue 14 (0..1000 in 10;
+   kappa = 1e-3 with 81 speeds) at n = 8 and 12, with ``--full`` also at n = 25, printed
+   next to the counts before.
 5. A ROSS comparison where ROSS is importable (Python >= 3.13), else a message.
 
-Run: ``OMP_NUM_THREADS=1 python benchmarks/bench_sweep.py [--pathological]``.
+Run: ``OMP_NUM_THREADS=1 python benchmarks/bench_sweep.py [--pathological [--full]]``.
+The map speed-up with chunked pools is measured by ``benchmarks/bench_map.py``.
 """
 
 from __future__ import annotations
@@ -103,24 +105,39 @@ def default_sweep_vs_bare_loop() -> None:
 
 
 def pathological() -> None:
+    """Solve counts of the two pathological sweeps of issue 14, next to the counts before.
+
+    "before" at n = 25 is the issue's count (15,918) and, for kappa = 1e-3, the count of
+    the code on main before the crossing search (11,243; the issue's was 11,704).  At
+    n = 8 and 12 both were measured on main in the same session as this branch.
+    """
     import warnings
     from dataclasses import replace
 
     from gyrorotor.analysis.sweep import sweep
 
+    wide = np.arange(0.0, 1000.0 + 1e-9, 10.0)
+    soft = replace(ASYMMETRIC, kappa=1e-3)
+    kappa_grid = np.linspace(0.0, 40.0, 81)
     cases = [
-        ("0..1000 in 10, n = 25", ASYMMETRIC, np.arange(0.0, 1000.0 + 1e-9, 10.0), 15918),
-        ("kappa = 1e-3, 81 speeds, n = 25", replace(ASYMMETRIC, kappa=1e-3),
-         np.linspace(0.0, 40.0, 81), 11704),
+        ("0..1000 in 10, n = 8", ASYMMETRIC, wide, 8, 2388),
+        ("0..1000 in 10, n = 12", ASYMMETRIC, wide, 12, 4865),
+        ("kappa = 1e-3, 81 speeds, n = 8", soft, kappa_grid, 8, 812),
+        ("kappa = 1e-3, 81 speeds, n = 12", soft, kappa_grid, 12, 4475),
     ]
-    for name, params, grid, before in cases:
+    if "--full" in sys.argv:  # about 5-10 min each on a quiet machine
+        cases += [
+            ("0..1000 in 10, n = 25", ASYMMETRIC, wide, 25, 15918),
+            ("kappa = 1e-3, 81 speeds, n = 25", soft, kappa_grid, 25, 11243),
+        ]
+    for name, params, grid, n, before in cases:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
             t0 = time.perf_counter()
-            s = sweep(params, grid, n=25)
+            s = sweep(params, grid, n=n)
             dt = time.perf_counter() - t0
         print(f"pathological sweep {name}: {s.solves} solves (before {before}), {dt:.0f} s, "
-              f"{len(caught)} convergence warnings")
+              f"{len(s.flutter)} flutter intervals, {len(caught)} convergence warnings")
 
 
 def ross_comparison() -> None:
