@@ -14,9 +14,11 @@ from typing import Literal
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
+from gyrorotor.model.geometry import TipBody
 from gyrorotor.solid.mesh import SolidMesh
+from gyrorotor.solid.rigid import RigidTip, rigid_stress_stiffness, tie
+from gyrorotor.solid.solvers import SolverName, factorize
 
 __all__ = ["ElementKind", "Matrices", "RegionMaterial", "assemble", "element"]
 
@@ -75,13 +77,17 @@ class Matrices:
     u0 : ndarray
         Static centrifugal displacement at 1 rad/s, m.
     free : ndarray of int
-        Global dof numbers of the free dofs.
+        Global dof numbers of the free nodal dofs (not clamped, not tied).
     basis : skfem.Basis
-        Vector basis of the whole mesh (global dof numbering).
-    lu : scipy.sparse.linalg.SuperLU
-        Factorisation of K (reused by the eigen-solvers).
+        Scalar basis of the whole mesh (global node numbering).
+    lu : gyrorotor.solid.solvers.Factorisation
+        Factorisation of K (reused by the eigen-solvers); ``lu.name`` is the
+        sparse solver that ran.
     node_mass : ndarray
         Diagonal of the scalar mass matrix per node (positive weights).
+    expand : scipy.sparse.csr_matrix
+        Nodal displacement ``u = expand @ q`` of a coordinate vector q (the
+        selection of the free dofs, plus the rigid tie of the end face).
 
     Examples
     --------
@@ -105,6 +111,12 @@ class Matrices:
     basis: object
     lu: object
     node_mass: np.ndarray
+    expand: sp.csr_matrix
+
+    @property
+    def solver(self) -> str:
+        """The sparse factorisation that ran: ``"pardiso"``, ``"cholmod"`` or ``"superlu"``."""
+        return self.lu.name
 
     @property
     def ndof(self) -> int:
@@ -117,10 +129,13 @@ class Matrices:
         Parameters
         ----------
         b : ndarray
-            Right-hand side on the free dofs.
+            Right-hand side(s) on the coordinates (columns for several).
+
+        Returns
+        -------
+        ndarray
         """
-        x = self.lu.solve(b)
-        return x + self.lu.solve(b - self.K @ x)
+        return self.lu.solve(b)
 
 
 def element(kind: ElementKind):
@@ -367,18 +382,21 @@ def assemble(
     kind: ElementKind = "hex27",
     intorder: int = 4,
     engine: Engine = "vectorised",
+    rigid: TipBody | None = None,
+    solver: SolverName = "auto",
 ) -> Matrices:
     """Assemble every energy term and solve the static centrifugal state.
 
     Dofs are numbered ``3 s + c`` (node or scalar dof ``s`` of the quadratic
-    element, component ``c``).
+    element, component ``c``); the coordinates are the free nodal dofs and,
+    with a rigid tip body, its 6 coordinates last (``Matrices.expand``).
 
     Parameters
     ----------
     mesh : SolidMesh
-        Structured mesh (region 0 beam, region 1 tip body).
+        Structured mesh (region 0 beam, region 1 an elastic tip body).
     beam, tip : RegionMaterial
-        Materials of the regions (``tip`` may be None without a tip body).
+        Materials of the regions (``tip`` None without an elastic tip body).
     kind : {"hex27", "hex20"}
         Element.
     intorder : int
@@ -388,6 +406,11 @@ def assemble(
     engine : {"vectorised", "forms"}
         Element matrices vectorised over all elements with Kronecker products
         of scalar matrices (fast), or the scikit-fem forms (the reference).
+    rigid : Prism or Cylinder, optional
+        A rigid tip body tied to the end face (:mod:`gyrorotor.solid.rigid`);
+        the mesh must then have no tip region.
+    solver : {"auto", "pardiso", "cholmod", "superlu"}
+        Sparse factorisation of K (:mod:`gyrorotor.solid.solvers`).
 
     Returns
     -------
@@ -404,6 +427,8 @@ def assemble(
     """
     if kind not in ("hex27", "hex20"):
         raise ValueError(f"kind={kind!r} is unknown; valid: 'hex27', 'hex20'")
+    if rigid is not None and np.any(mesh.region != 0):
+        raise ValueError("rigid tip body: the mesh must be the beam alone (no tip region)")
     skmesh = mesh.to_skfem()
     materials = [beam, tip]
     if engine == "vectorised":
@@ -417,25 +442,53 @@ def assemble(
     scalar = Basis(skmesh, ElementHex2() if kind == "hex27" else ElementHexS2(),
                    intorder=intorder)
     n = 3 * scalar.N
-    clamped_s = scalar.get_dofs(lambda x: np.isclose(x[2], 0.0)).all()
-    clamped = (3 * clamped_s[:, None] + np.arange(3)).ravel()
-    free = np.setdiff1d(np.arange(n), clamped)
+    pts = np.asarray(scalar.doflocs)
+    clamped_s = np.nonzero(np.isclose(pts[2], 0.0))[0]
+    fixed = clamped_s
+    body = None
+    if rigid is not None:
+        face = np.nonzero(np.isclose(pts[2], mesh.length))[0]
+        fixed = np.union1d(clamped_s, face)
+    fixed_dofs = (3 * fixed[:, None] + np.arange(3)).ravel()
+    free = np.setdiff1d(np.arange(n), fixed_dofs)
+    if rigid is None:
+        expand = sp.csr_matrix((np.ones(free.size), (free, np.arange(free.size))),
+                               shape=(n, free.size))
+    else:
+        body = RigidTip(rigid, mesh.length)
+        expand = tie(pts, face, mesh.length, free)
+    ET = expand.T.tocsr()
 
-    def restrict(A):
-        return sp.csr_matrix(A)[free][:, free].tocsr()
+    def restrict(A, extra=None):
+        out = ET @ sp.csr_matrix(A) @ expand
+        if extra is not None:
+            m = out.shape[0]
+            i, j = np.meshgrid(np.arange(m - 6, m), np.arange(m - 6, m), indexing="ij")
+            out = out + sp.csr_matrix((extra.ravel(), (i.ravel(), j.ravel())), shape=out.shape)
+        return sp.csr_matrix(out)
+
+    def body_part(name):
+        return None if body is None else getattr(body, name)
 
     K = restrict(terms["K"])
-    lu = spla.splu(K.tocsc(), permc_spec="MMD_AT_PLUS_A")
-    u0 = lu.solve(f[free])
-    u0 += lu.solve(f[free] - K @ u0)
-    full = np.zeros(n)
-    full[free] = u0
+    fred = ET @ f
+    if body is not None:
+        fred[-6:] += body.f
+    fac = factorize(K, solver)
+    u0 = fac.solve(fred)
+    full = expand @ u0
     if engine == "vectorised":
-        Ks = _stress_stiffness(bases, full, scalar.N)
+        Ks_full = _stress_stiffness(bases, full, scalar.N)
     else:
-        Ks = geometric_stiffness_forms(mesh, materials, full, kind, intorder)
+        Ks_full = geometric_stiffness_forms(mesh, materials, full, kind, intorder)
+    Q = None
+    if body is not None:
+        Q = np.zeros((6, 6))
+        reaction = terms["K"] @ full - f
+        Q[3:, 3:] = rigid_stress_stiffness(pts, face, mesh.length, reaction, body)
     return Matrices(
-        M=restrict(terms["M"]), K=K, G=restrict(terms["G"]), C=restrict(terms["C"]),
-        K_sigma=restrict(Ks), K_shear=restrict(terms["K_shear"]), f=f[free], u0=u0,
-        free=free, basis=scalar, lu=lu, node_mass=terms["M"].diagonal()[::3].copy(),
+        M=restrict(terms["M"], body_part("M")), K=K, G=restrict(terms["G"], body_part("G")),
+        C=restrict(terms["C"], body_part("C")), K_sigma=restrict(Ks_full, Q),
+        K_shear=restrict(terms["K_shear"]), f=fred, u0=u0, free=free, basis=scalar, lu=fac,
+        node_mass=terms["M"].diagonal()[::3].copy(), expand=expand,
     )

@@ -2,14 +2,24 @@
 
 :class:`SolidModel` assembles the energy terms of :mod:`gyrorotor.solid.forms`
 on a structured quadratic-hexahedron mesh (:mod:`gyrorotor.solid.mesh`), with
-the face x3 = 0 clamped to the rotating frame.  The tip body is a **stiff
-elastic block** (Young's modulus ``tip_stiffness`` times the beam's): it is
-meshed conformally with the beam, its centrifugal pre-stress and stress
-stiffness come out of the same forms, and no rigid-body constraint
-equations are needed.  The default 1e3 (the ANSYS model of Sec. 4.2 used
-1e5) changes the first eight frequencies by less than 2e-5 against 1e5,
-while 1e5 makes K so ill-conditioned that the eigenvalues carry about 1e-6
-of round-off noise (measured), which would hide the reduction error.
+the face x3 = 0 clamped to the rotating frame.  The tip body is either
+
+- ``tip="rigid"`` (the default): a rigid body tied to the beam's end face
+  (:mod:`gyrorotor.solid.rigid`, its mass, first moment and inertia tensor
+  about the face centre, and its rotational stress stiffness).  Any tip body
+  fits any section (a Prism on a circular tube, a Cylinder on a rectangular
+  one), the tip needs no elements (about 40 % fewer dofs for Table 2.1) and
+  K is well conditioned; or
+- ``tip="elastic"``: a **stiff elastic block** (Young's modulus
+  ``tip_stiffness`` times the beam's) meshed conformally with the beam,
+  which needs a Prism on a rectangular section or a Cylinder on a circular
+  one.  Its tip flexibility is the residual difference to the rigid tip.
+
+The dissertation's ANSYS model (Sec. 4.2) is the elastic kind: it meshed the
+tip body with a Young's modulus 1e5 times the beam's, i.e. it approximated a
+rigid body by a stiff elastic one.  A rigid tie is the limit it aimed at, so
+it is the default; the ill-conditioning of 1e5 (eigenvalues carry about
+1e-6 of round-off) is why the elastic kind defaults to 1e3.
 
 Speeds follow the units rule of :mod:`gyromembrane.units`: a plain float is
 nondimensional with the beam scale of the same geometry (Eq. 2.10,
@@ -42,6 +52,7 @@ from gyrorotor.solid.assembly import ElementKind, Matrices, RegionMaterial, asse
 from gyrorotor.solid.mesh import SolidMesh, build_mesh
 from gyrorotor.solid.modes import SolidModes, classify
 from gyrorotor.solid.reduced import ReducedSolid, section_rows
+from gyrorotor.solid.solvers import SolverName, factorize
 
 __all__ = ["ReductionWarning", "SolidModel"]
 
@@ -98,6 +109,8 @@ class SolidModel:
         element: ElementKind = "hex27",
         tip_stiffness: float = 1e3,
         intorder: int = 4,
+        tip: str = "rigid",
+        solver: SolverName = "auto",
     ) -> SolidModel:
         """Mesh and assemble the beam of ``section`` with its tip body (SI inputs).
 
@@ -111,8 +124,8 @@ class SolidModel:
             Beam material; Poisson's ratio ``E / (2 G) - 1`` (0.325 for
             Table 2.1) unless ``material.poisson`` is given.
         tip_body : Prism or Cylinder, optional
-            Tip body (a Prism with rectangular sections, a Cylinder with
-            circular ones), a stiff elastic block of its own density.
+            Tip body of its own density (any kind on any section with
+            ``tip="rigid"``).
         element_size : float
             Largest element edge in the beam, m (> 0, at most L / 2).
         order : int
@@ -120,9 +133,15 @@ class SolidModel:
         element : {"hex27", "hex20"}
             27-node Lagrange or 20-node serendipity hexahedra.
         tip_stiffness : float
-            Tip-body Young's modulus over the beam's, >= 1.
+            Tip-body Young's modulus over the beam's, >= 1 (``tip="elastic"``).
         intorder : int
             Quadrature degree (4: 3 Gauss points per direction).
+        tip : {"rigid", "elastic"}
+            Rigid tip body tied to the end face, or a stiff elastic block
+            (see the module docstring).
+        solver : {"auto", "pardiso", "cholmod", "superlu"}
+            Sparse Cholesky/LU of K (:mod:`gyrorotor.solid.solvers`); the one
+            that ran is ``model.matrices.solver``.
 
         Returns
         -------
@@ -150,13 +169,17 @@ class SolidModel:
             raise ValueError(f"tip_stiffness={tip_stiffness!r} is invalid: must be >= 1")
         if element not in ("hex27", "hex20"):
             raise ValueError(f"element={element!r} is unknown; valid: 'hex27', 'hex20'")
+        if tip not in ("rigid", "elastic"):
+            raise ValueError(f"tip={tip!r} is unknown; valid: 'rigid', 'elastic'")
         params = from_geometry(section, length, material, tip_body)
-        mesh = build_mesh(section, length, tip_body, element_size)
+        rigid = tip == "rigid" and tip_body is not None
+        mesh = build_mesh(section, length, None if rigid else tip_body, element_size)
         beam = RegionMaterial(material.E, material.nu, material.density)
-        tip = None
-        if tip_body is not None:
-            tip = RegionMaterial(material.E * tip_stiffness, material.nu, tip_body.density)
-        mats = assemble(mesh, beam, tip, kind=element, intorder=intorder)
+        elastic = None
+        if tip_body is not None and not rigid:
+            elastic = RegionMaterial(material.E * tip_stiffness, material.nu, tip_body.density)
+        mats = assemble(mesh, beam, elastic, kind=element, intorder=intorder,
+                        rigid=tip_body if rigid else None, solver=solver)
         return cls(params, mesh, mats, element, float(element_size))
 
     # ----------------------------------------------------------------- units
@@ -267,7 +290,7 @@ class SolidModel:
         if "rows" not in self._cache:
             b = self.matrices.basis
             self._cache["rows"] = section_rows(np.asarray(b.doflocs), self.matrices.node_mass,
-                                               self.mesh.length, 3 * b.N, self.matrices.free)
+                                               self.mesh.length, self.matrices.expand)
         return self._cache["rows"]
 
     def full_eigenvalues(self, speed: object, count: int = 10) -> np.ndarray:
@@ -289,15 +312,12 @@ class SolidModel:
         W = float(self.speed(speed))
         count = check_count("count", count)
         mats, w = self.matrices, self.frequency_scale
-        Kt = (mats.K / (w * w) + W * W * (mats.K_sigma - mats.C)).tocsc()
+        Kt = mats.K / (w * w) + W * W * (mats.K_sigma - mats.C)
         if W == 0:
             solve = lambda b: w * w * mats.solve(b)  # noqa: E731
-        else:
-            lu = spla.splu(Kt, permc_spec="MMD_AT_PLUS_A")
-
-            def solve(b):  # one step of iterative refinement (stiff tip body)
-                x = lu.solve(b)
-                return x + lu.solve(b - Kt @ x)
+        else:  # indefinite above the first critical speed
+            solve = factorize(Kt, mats.lu.name if mats.lu.name != "cholmod" else "auto",
+                              definite=False).solve
         n = mats.ndof
         G, M = W * mats.G, mats.M
 

@@ -24,10 +24,8 @@ KINDS: tuple[str, ...] = ("bending-1", "bending-2", "axial", "torsion")
 
 
 def _nodal(model: SolidModel, vector: np.ndarray) -> np.ndarray:
-    """Displacement ``(3, nnodes)`` of a free-dof vector (zeros at the clamp)."""
-    full = np.zeros(3 * model.matrices.basis.N, dtype=vector.dtype)
-    full[model.matrices.free] = vector
-    return full.reshape(-1, 3).T
+    """Nodal displacement ``(3, nnodes)`` of a coordinate vector (zeros at the clamp)."""
+    return (model.matrices.expand @ vector).reshape(-1, 3).T
 
 
 def energy_shares(model: SolidModel, vector: np.ndarray) -> dict[str, float]:

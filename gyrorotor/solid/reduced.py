@@ -17,6 +17,7 @@ theta2 x1``), all divided by L; stations between planes interpolate linearly.
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
 
 from gyrorotor.model.discretisation import Discretisation
 from gyrorotor.model.params import BeamTipBody
@@ -24,9 +25,9 @@ from gyrorotor.model.params import BeamTipBody
 __all__ = ["ReducedSolid", "section_rows"]
 
 
-def section_rows(points: np.ndarray, weights: np.ndarray, length: float, ndof_full: int,
-                 free: np.ndarray) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    """Plane positions (nondimensional) and rows of the section fields on the free dofs.
+def section_rows(points: np.ndarray, weights: np.ndarray, length: float,
+                 expand: sp.spmatrix) -> tuple[np.ndarray, dict[str, sp.csr_matrix]]:
+    """Plane positions (nondimensional) and rows of the section fields on the coordinates.
 
     Parameters
     ----------
@@ -36,43 +37,43 @@ def section_rows(points: np.ndarray, weights: np.ndarray, length: float, ndof_fu
         Nodal mass weights (row sums of the scalar mass matrix).
     length : float
         Beam length L, m.
-    ndof_full : int
-        Number of dofs before the clamp (``3 nnodes``).
-    free : ndarray of int
-        Free dofs.
+    expand : scipy.sparse matrix, shape (3 nnodes, ncoords)
+        Nodal displacement of the coordinates (``Matrices.expand``).
 
     Returns
     -------
     (ndarray, dict)
-        Stations ``x3 / L`` of the beam's planes and, per field, a dense
-        array ``(nplanes, nfree)``.
+        Stations ``x3 / L`` of the beam's planes and, per field, a sparse
+        matrix ``(nplanes, ncoords)``.
 
     Examples
     --------
     >>> p = np.array([[-1.0, 1.0, -1.0, 1.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 1.0]])
-    >>> x, rows = section_rows(p, np.ones(4), 1.0, 12, np.arange(12))
-    >>> x.tolist(), rows["u1"][1, [6, 9]].tolist()
+    >>> x, rows = section_rows(p, np.ones(4), 1.0, sp.identity(12, format="csr"))
+    >>> x.tolist(), rows["u1"].toarray()[1, [6, 9]].tolist()
     ([0.0, 1.0], [0.5, 0.5])
     """
     z = np.round(points[2] / length, 10)
     stations = np.unique(z[z <= 1.0 + 1e-12])
-    col = np.full(ndof_full, -1)
-    col[free] = np.arange(free.size)
-    rows = {f: np.zeros((stations.size, free.size)) for f in ("u1", "u2", "theta1", "theta2")}
-    for k, s in enumerate(stations):
-        nodes = np.nonzero(z == s)[0]
-        w = weights[nodes]
-        x1, x2 = points[0, nodes], points[1, nodes]
-        for name, comp, coeff in (
-            ("u1", 0, w / w.sum()),
-            ("u2", 1, w / w.sum()),
-            ("theta1", 2, w * x2 / max(np.sum(w * x2 * x2), 1e-300)),
-            ("theta2", 2, -w * x1 / max(np.sum(w * x1 * x1), 1e-300)),
-        ):
-            c = col[3 * nodes + comp]
-            ok = c >= 0
-            scale = 1.0 / length if name in ("u1", "u2") else 1.0
-            rows[name][k, c[ok]] = coeff[ok] * scale
+    index = np.searchsorted(stations, z)
+    on = z <= 1.0 + 1e-12
+    nodes = np.nonzero(on)[0]
+    plane = index[nodes]
+    w = weights[nodes]
+    x1, x2 = points[0, nodes], points[1, nodes]
+    total = np.bincount(plane, w, stations.size)
+    j2 = np.maximum(np.bincount(plane, w * x2 * x2, stations.size), 1e-300)
+    j1 = np.maximum(np.bincount(plane, w * x1 * x1, stations.size), 1e-300)
+    rows = {}
+    for name, comp, coeff in (
+        ("u1", 0, w / total[plane] / length),
+        ("u2", 1, w / total[plane] / length),
+        ("theta1", 2, w * x2 / j2[plane]),
+        ("theta2", 2, -w * x1 / j1[plane]),
+    ):
+        full = sp.csr_matrix((coeff, (plane, 3 * nodes + comp)),
+                             shape=(stations.size, 3 * points.shape[1]))
+        rows[name] = (full @ expand).tocsr()
     return stations, rows
 
 
@@ -89,7 +90,8 @@ class ReducedSolid(Discretisation):
     stations : ndarray
         Plane positions ``x3 / L``.
     rows : dict of str to ndarray
-        Section-field rows on the reduced coordinates, ``(nplanes, m)``.
+        Section-field rows on the reduced coordinates, ``(nplanes, m)``
+        (dense).
 
     Examples
     --------
