@@ -474,7 +474,7 @@ def assemble(
     fred = ET @ f
     if body is not None:
         fred[-6:] += body.f
-    fac = factorize(K, solver)
+    fac = factorize(K, solver, refine=tip is not None)  # a stiff elastic tip: ill-conditioned
     u0 = fac.solve(fred)
     full = expand @ u0
     if engine == "vectorised":

@@ -92,7 +92,30 @@ class SolidCampbell:
         """
         from gyrorotor.analysis.plotting import campbell_plot
 
-        return campbell_plot(self.sweep, frame=frame, ax=ax)
+        axes = campbell_plot(self.sweep, frame=frame, ax=ax)
+        return _thousands(axes)
+
+
+def _thousands(axes):
+    """krpm and kHz tick labels instead of an offset text ("1e6") that hides the unit.
+
+    Examples
+    --------
+    >>> _thousands.__name__
+    '_thousands'
+    """
+    from matplotlib.ticker import FuncFormatter
+
+    kilo = FuncFormatter(lambda v, _pos: f"{v / 1e3:g}")
+    for a in np.ravel(axes):
+        for axis, get, put in ((a.xaxis, a.get_xlabel, a.set_xlabel),
+                               (a.yaxis, a.get_ylabel, a.set_ylabel)):
+            label = get()
+            for unit, new in (("(rpm)", "(krpm)"), ("(Hz)", "(kHz)")):
+                if label.endswith(unit):
+                    axis.set_major_formatter(kilo)
+                    put(label[: -len(unit)] + new)
+    return axes
 
 
 def inertial_crossings(result: SolidCampbell) -> list[tuple[str, str, float]]:
@@ -129,7 +152,7 @@ def inertial_crossings(result: SolidCampbell) -> list[tuple[str, str, float]]:
     return sorted(out, key=lambda r: r[2])
 
 
-def campbell(model: SolidModel, speeds, count: int = 8, modes: int = 40) -> SolidCampbell:
+def campbell(model: SolidModel, speeds, count: int = 8, modes: int = 30) -> SolidCampbell:
     """Track ``count`` branches of the reduced 3-D model over ``speeds``.
 
     Parameters

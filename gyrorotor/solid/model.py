@@ -49,6 +49,7 @@ from gyrorotor.model.geometry import Cylinder, Material, Prism
 from gyrorotor.model.params import BeamTipBody, from_geometry
 from gyrorotor.model.sections import Circle, CircularTube, Rectangle, RectangularTube
 from gyrorotor.solid.assembly import ElementKind, Matrices, RegionMaterial, assemble
+from gyrorotor.solid.eigen import block_eigsh, dense_single_thread, m_orthonormal
 from gyrorotor.solid.mesh import SolidMesh, build_mesh
 from gyrorotor.solid.modes import SolidModes, classify
 from gyrorotor.solid.reduced import ReducedSolid, section_rows
@@ -219,10 +220,11 @@ class SolidModel:
         have = self._cache.get("modes")
         if have is None or have[0].size < count:
             mats = self.matrices
-            op = spla.LinearOperator(mats.K.shape, matvec=mats.solve, dtype=float)
-            k = max(count, 12)
-            vals, vecs = spla.eigsh(mats.K, k=min(k, mats.ndof - 2), M=mats.M, sigma=0.0,
-                                    OPinv=op, tol=1e-12)
+            k = min(max(count, 12), mats.ndof - 2)
+            vals, vecs, res = block_eigsh(mats.K, mats.M, mats.solve, k)
+            if res > 1e-6:
+                warnings.warn(f"stationary modes: residual {res:.2g} > 1e-6", ReductionWarning,
+                              stacklevel=2)
             order = np.argsort(vals)
             have = (vals[order], vecs[:, order])
             self._cache["modes"] = have
@@ -234,42 +236,77 @@ class SolidModel:
                           model=self)
 
     # -------------------------------------------------------------- reduction
-    def reduced(self, modes: int = 40) -> ReducedSolid:
+    def reduced(self, modes: int = 30, corrections: int | None = None,
+                second: int | None = None) -> ReducedSolid:
         """The model reduced onto ``modes`` stationary modes plus static corrections.
 
-        The basis is the first ``modes`` stationary modes, the static
-        centrifugal shape and the static responses ``K^-1 A phi_i`` of the
-        lowest (up to 12) modes to the speed-dependent terms ``A = C,
-        K_sigma, G`` (component-mode style), M-orthonormalised.
+        The basis is the first ``modes`` stationary modes Phi, the static
+        centrifugal shape u0 and the static responses ``K^-1 A Phi_c`` of the
+        lowest ``corrections`` modes to the two speed-dependent terms, ``A =
+        K_sigma - C`` (the W^2 stiffness) and ``A = G`` (one block of a
+        Krylov sequence in ``K^-1 A``), the second block ``K^-1 A_j K^-1 A_i
+        phi`` of the lowest ``second`` modes, M-orthonormalised (unit columns
+        first) with dependent directions dropped.
+
+        Measured on the asymmetric system, 5 mm mesh, against the full sparse
+        quadratic eigenproblem (first ten eigenvalues, W = 0 / 10 / 30): the
+        defaults (30 modes, 30 corrections, 12 second-order; 133
+        coordinates) miss by 1.4e-11 / 2.9e-9 / 3.4e-8; without the second
+        block 6.4e-8 at W = 10 and 2.2e-6 at W = 30.
 
         Parameters
         ----------
         modes : int
             Stationary modes kept, >= 1.
+        corrections : int, optional
+            Modes whose static corrections are added, 0 <= corrections <=
+            modes (default: all of them).
+        second : int, optional
+            Lowest modes that also get the second Krylov block, 0 <= second
+            <= corrections (default ``min(12, corrections)``).
 
         Returns
         -------
         ReducedSolid
+
+        Examples
+        --------
+        >>> from gyrorotor.model.geometry import Material
+        >>> from gyrorotor.model.sections import Rectangle
+        >>> m = SolidModel.from_geometry(Rectangle(4e-3, 4e-3), 0.04,
+        ...                              Material(70e9, 26.3e9, 2700.0), element_size=4e-3)
+        >>> m.reduced(6, second=0).ndof  # 6 modes, u0, 2 x 6 corrections
+        19
         """
         modes = check_count("modes", modes)
-        key = ("reduced", modes)
+        if corrections is None:
+            corrections = modes
+        if (isinstance(corrections, bool) or not isinstance(corrections, int | np.integer)
+                or not 0 <= corrections <= modes):
+            raise ValueError(f"corrections={corrections!r} is invalid: must be an int in "
+                             f"[0, modes = {modes}]")
+        if second is None:
+            second = min(12, corrections)
+        if (isinstance(second, bool) or not isinstance(second, int | np.integer)
+                or not 0 <= second <= corrections):
+            raise ValueError(f"second={second!r} is invalid: must be an int in "
+                             f"[0, corrections = {corrections}]")
+        key = ("reduced", modes, int(corrections), int(second))
         if key in self._cache:
             return self._cache[key]
         mats = self.matrices
         Phi = self.stationary_modes(modes).shapes
-        # static corrections of the speed-dependent terms for the lowest modes
-        low = Phi[:, : min(modes, 12)]
-        extra = [mats.u0[:, None]]
-        for A in (mats.C, mats.K_sigma, mats.G):
-            rhs = A @ low
-            extra.append(np.column_stack([mats.solve(rhs[:, j]) for j in range(rhs.shape[1])]))
-        X = np.column_stack(extra)
-        X -= Phi @ (Phi.T @ (mats.M @ X))
-        # M-orthonormal complement (drop numerically dependent directions)
-        g = X.T @ (mats.M @ X)
-        ev, Q = np.linalg.eigh(0.5 * (g + g.T))
-        keep = ev > 1e-12 * ev.max()
-        X = X @ (Q[:, keep] / np.sqrt(ev[keep]))
+        low = Phi[:, :corrections]
+        X = mats.u0[:, None]
+        if corrections:
+            A = mats.K_sigma - mats.C
+            X1 = mats.solve(np.column_stack([A @ low, mats.G @ low]))
+            X = np.column_stack([X, X1])
+            if second:
+                L2 = np.column_stack([X1[:, :second], X1[:, corrections:corrections + second]])
+                X = np.column_stack([X, mats.solve(np.column_stack([A @ L2, mats.G @ L2]))])
+        with dense_single_thread():
+            X = m_orthonormal(X, mats.M, Phi, drop=1e-13)
         V = np.column_stack([Phi, X])
         w = self.frequency_scale
         proj = lambda A: V.T @ (A @ V)  # noqa: E731
@@ -317,7 +354,7 @@ class SolidModel:
             solve = lambda b: w * w * mats.solve(b)  # noqa: E731
         else:  # indefinite above the first critical speed
             solve = factorize(Kt, mats.lu.name if mats.lu.name != "cholmod" else "auto",
-                              definite=False).solve
+                              definite=False, refine=mats.lu.refine).solve
         n = mats.ndof
         G, M = W * mats.G, mats.M
 
@@ -334,7 +371,7 @@ class SolidModel:
         lam = lam[np.lexsort((lam.real, np.abs(lam)))][:count]
         return lam[np.lexsort((lam.real, lam.imag))]
 
-    def reduction_error(self, speeds, count: int = 10, modes: int = 40) -> float:
+    def reduction_error(self, speeds, count: int = 10, modes: int = 30) -> float:
         """Largest relative error of the reduced against the full eigenvalues.
 
         Parameters
@@ -361,7 +398,7 @@ class SolidModel:
         return worst
 
     # --------------------------------------------------------------- speeds
-    def critical_speeds(self, count: int = 6, modes: int = 40) -> np.ndarray:
+    def critical_speeds(self, count: int = 6, modes: int = 30) -> np.ndarray:
         """The first ``count`` nondimensional critical speeds (``det(K_total) = 0``).
 
         Multiply by :attr:`frequency_scale` for rad/s.  Torsion and axial
@@ -388,7 +425,7 @@ class SolidModel:
                           ReductionWarning, stacklevel=2)
         return speeds[:count]
 
-    def campbell(self, speeds, count: int = 8, modes: int = 40):
+    def campbell(self, speeds, count: int = 8, modes: int = 30):
         """Tracked Campbell diagram in the rotating and inertial frames.
 
         Parameters

@@ -63,6 +63,9 @@ class Factorisation:
         True if ``A`` is positive definite; an indefinite ``A`` (the total
         stiffness above a critical speed) uses PARDISO's symmetric indefinite
         LDL^T (matrix type -2, Bunch-Kaufman pivoting) or SuperLU, never CHOLMOD.
+    refine : bool
+        One step of iterative refinement per solve (for an ill-conditioned
+        ``A``, e.g. with a stiff elastic tip body; it doubles the solve cost).
 
     Attributes
     ----------
@@ -77,7 +80,8 @@ class Factorisation:
     ([1.0, 2.0, 1.0], 'superlu')
     """
 
-    def __init__(self, A: sp.spmatrix, solver: SolverName = "auto", definite: bool = True) -> None:
+    def __init__(self, A: sp.spmatrix, solver: SolverName = "auto", definite: bool = True,
+                 refine: bool = True) -> None:
         if solver not in ("auto", *_ORDER):
             raise ValueError(f"solver={solver!r} is unknown; valid: 'auto', {_ORDER}")
         have = available()
@@ -89,6 +93,7 @@ class Factorisation:
             raise ValueError(f"solver={solver!r} is not importable here (or cannot factorise an "
                              f"indefinite matrix); available: {have}")
         self.name = solver
+        self.refine = bool(refine)
         self.A = sp.csr_matrix(A)
         if solver == "pardiso":
             import pypardiso
@@ -108,7 +113,7 @@ class Factorisation:
             self._raw = lu.solve
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        """``A^-1 b`` (one or several right-hand sides as columns), refined once.
+        """``A^-1 b`` (one or several right-hand sides as columns), refined if asked.
 
         Parameters
         ----------
@@ -127,10 +132,13 @@ class Factorisation:
         """
         b = np.asarray(b, dtype=float)
         x = np.asarray(self._raw(b)).reshape(b.shape)
+        if not self.refine:
+            return x
         return x + np.asarray(self._raw(b - self.A @ x)).reshape(b.shape)
 
 
-def factorize(A: sp.spmatrix, solver: SolverName = "auto", definite: bool = True) -> Factorisation:
+def factorize(A: sp.spmatrix, solver: SolverName = "auto", definite: bool = True,
+              refine: bool = True) -> Factorisation:
     """Factorise the SPD matrix ``A`` with ``solver`` (see the module docstring).
 
     Parameters
@@ -141,6 +149,8 @@ def factorize(A: sp.spmatrix, solver: SolverName = "auto", definite: bool = True
         Back end; ``"auto"`` is the first of :func:`available`.
     definite : bool
         False for an indefinite symmetric ``A`` (see :class:`Factorisation`).
+    refine : bool
+        One step of iterative refinement per solve.
 
     Returns
     -------
@@ -152,4 +162,4 @@ def factorize(A: sp.spmatrix, solver: SolverName = "auto", definite: bool = True
     >>> fac.solve(np.array([2.0, 2.0])).tolist()
     [1.0, 0.5]
     """
-    return Factorisation(A, solver, definite)
+    return Factorisation(A, solver, definite, refine)

@@ -25,7 +25,7 @@ ASYM = (RectangularTube(10e-3, 12.5e-3, 6e-3, 8.5e-3), 0.08, AL, Prism(10e-3, 15
 
 @pytest.fixture(scope="module")
 def coarse():
-    """Asymmetric Table 2.1 system, 5 mm serendipity elements (fast)."""
+    """Asymmetric Table 2.1 system, 5 mm serendipity elements, rigid tip (fast)."""
     return SolidModel.from_geometry(*ASYM, element_size=5e-3, element="hex20")
 
 
@@ -122,10 +122,29 @@ def test_frequencies_ascending_and_hz(coarse):
     assert s.frequencies_hz == pytest.approx(s.frequencies * coarse.frequency_scale / 2 / np.pi)
 
 
-@pytest.mark.parametrize("speed", [0.0, 10.0, 20.0])
+@pytest.mark.parametrize("speed", [0.0, 10.0, 30.0])
 def test_reduced_matches_full_quadratic_eigenproblem(coarse, speed):
-    err = coarse.reduction_error([speed], count=10, modes=30)
-    assert err < 1e-5  # measured <= 2.4e-6 (2 of 30 eigenvalues above 1e-6 at W = 20)
+    """Issue 15: first ten eigenvalues within 1e-6 at three speeds including W = 30."""
+    assert coarse.reduction_error([speed], count=10) < 1e-6
+
+
+def test_second_krylov_block_is_what_reaches_1e_6_at_high_speed(coarse):
+    """First-order static corrections alone stay above 1e-6 at W = 30 (about 2e-6 here)."""
+    assert coarse.reduced(30, second=0).ndof < coarse.reduced(30).ndof
+    red = coarse.reduced(30, second=0)
+    import scipy.linalg as sla
+
+    full = coarse.full_eigenvalues(30.0, 10)
+    lam = sla.eigvals(red.state_matrix(30.0))
+    assert max(np.min(np.abs(lam - z)) / abs(z) for z in full) > 1e-6
+
+
+@pytest.mark.parametrize("kwargs", [{"corrections": 31}, {"corrections": -1},
+                                    {"second": 31}, {"corrections": 5, "second": 6},
+                                    {"corrections": 2.5}])
+def test_bad_reduction_arguments(coarse, kwargs):
+    with pytest.raises(ValueError):
+        coarse.reduced(30, **kwargs)
 
 
 def test_speed_units(coarse):
@@ -179,6 +198,7 @@ def test_slender_circular_beam_approaches_euler_bernoulli():
     ({"element_size": 0.0}, ValueError), ({"element_size": 1.0}, ValueError),
     ({"element_size": "1"}, TypeError), ({"order": 1}, ValueError),
     ({"element": "hex8"}, ValueError), ({"tip_stiffness": 0.5}, ValueError),
+    ({"tip": "soft"}, ValueError), ({"solver": "mumps"}, ValueError),
 ])
 def test_bad_input(kwargs, error):
     args = dict(element_size=5e-3) | kwargs
@@ -186,9 +206,12 @@ def test_bad_input(kwargs, error):
         SolidModel.from_geometry(Rectangle(4e-3, 4e-3), 0.04, AL, **args)
 
 
-def test_mismatched_tip_body_is_rejected():
+def test_mismatched_tip_body_is_rejected_by_the_conforming_mesh():
     with pytest.raises(ValueError, match="Cylinder"):
         build_mesh(Circle(4e-3), 0.04, Prism(4e-3, 8e-3, 8e-3, 2710.0), 2e-3)
+    with pytest.raises(ValueError, match="Cylinder"):
+        SolidModel.from_geometry(Circle(4e-3), 0.04, AL, Prism(4e-3, 8e-3, 8e-3, 2710.0),
+                                 element_size=4e-3, tip="elastic")
 
 
 def test_bad_count(coarse):
