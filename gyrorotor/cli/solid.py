@@ -74,7 +74,11 @@ def register(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     p.add_argument("--element-size", type=float, default=2e-3, help="element size in m")
     p.add_argument("--element", choices=("hex27", "hex20"), default="hex20")
     p.add_argument("--count", type=int, default=8, help="modes and branches (default 8)")
-    p.add_argument("--modes", type=int, default=40, help="stationary modes of the reduction")
+    p.add_argument("--modes", type=int, default=30, help="stationary modes of the reduction")
+    p.add_argument("--tip", choices=("rigid", "elastic"), default="rigid",
+                   help="rigid tip body tied to the end face, or a stiff elastic block")
+    p.add_argument("--solver", choices=("auto", "pardiso", "cholmod", "superlu"), default="auto",
+                   help="sparse factorisation of K (auto: PARDISO, CHOLMOD, SuperLU)")
     p.set_defaults(func=run_solid)
     return p
 
@@ -101,13 +105,15 @@ def run_solid(args: argparse.Namespace) -> None:
 
     section, body = system(args.preset)
     model = SolidModel.from_geometry(section, 0.08, Material(68.9e9, 26e9, 2710.0), body,
-                                     element_size=args.element_size, element=args.element)
+                                     element_size=args.element_size, element=args.element,
+                                     tip=args.tip, solver=args.solver)
     modes = model.stationary_modes(args.count)
     crit = model.critical_speeds(args.count, modes=args.modes)
     camp = model.campbell(args.speeds, count=args.count, modes=args.modes)
     s = camp.sweep
     data = {
         "preset": args.preset, "element_size": args.element_size, "ndof": model.matrices.ndof,
+        "tip": args.tip, "solver": model.matrices.solver,
         "frequencies_hz": modes.frequencies_hz, "frequencies": modes.frequencies,
         "kinds": list(modes.kinds), "critical_speeds": crit,
         "critical_speeds_hz": crit * model.frequency_scale / (2 * np.pi),
@@ -119,6 +125,7 @@ def run_solid(args: argparse.Namespace) -> None:
     rows += [[f"mode {k + 1} ({kind}) Hz", f"{f:.6g}"]
              for k, (f, kind) in enumerate(zip(modes.frequencies_hz, modes.kinds, strict=True))]
     rows += [[f"critical speed {k + 1}", f"{c:.6g}"] for k, c in enumerate(crit)]
+    rows += [["sparse solver", model.matrices.solver]]
     rows += [["divergence", " ".join(f"{a:.6g}-{b:.6g}" for a, b in s.divergence)],
              ["flutter", " ".join(f"{a:.6g}-{b:.6g}" for a, b in s.flutter)]]
     text = "\n".join(f"{a}: {b}" for a, b in rows[1:]) + "\n"

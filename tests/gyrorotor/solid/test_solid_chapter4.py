@@ -24,14 +24,28 @@ ANSYS = {
 KINDS = ["bending", "bending", "torsion", "bending", "bending", "axial", "bending", "bending"]
 
 
+@pytest.fixture(scope="module", params=sorted(SYSTEMS))
+def fine(request):
+    """The dissertation's 1 mm mesh (hex20, rigid tip): 128418 / 99414 dofs, 3.2 GB peak."""
+    section, body = SYSTEMS[request.param]
+    m = SolidModel.from_geometry(section, 0.08, AL, body, element_size=1e-3, element="hex20")
+    return request.param, m.stationary_modes(8)
+
+
+@pytest.mark.slow
+def test_tables_4_1_and_4_2_at_the_1_mm_mesh(fine):
+    """Measured, symmetric: 809.4, 809.4, 4758.8, 5709.8, 5709.8, 10796.5, 14891.5, 14891.5 Hz
+    (largest deviation 0.03 %); asymmetric: see the issue-15 report."""
+    name, modes = fine
+    assert [k.split("-")[0] for k in modes.kinds] == KINDS
+    assert modes.frequencies_hz == pytest.approx(ANSYS[name], rel=5e-3)
+    assert np.abs(modes.frequencies_hz / ANSYS[name] - 1).max() < 1e-3  # 1 mm: within 0.1 %
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(SYSTEMS))
 def test_tables_4_1_and_4_2_within_half_a_percent_and_converging(name):
-    """3 mm serendipity mesh (the finest that runs in well under a minute here).
-
-    Measured at 2 mm (hex27): symmetric 809.6, 4761.4, 5712.2, 10797.9, 14899.9 Hz,
-    i.e. within 0.09 % of Table 4.1; the 1 mm mesh is left to the benchmark.
-    """
+    """4 mm and 3 mm serendipity meshes: within 0.5 % and converging from above."""
     section, body = SYSTEMS[name]
     f = {}
     for h in (4e-3, 3e-3):

@@ -21,6 +21,7 @@ def test_solid_json_and_plot(tmp_path, capsys):
     assert lo == pytest.approx(data["critical_speeds"][0], abs=1e-5)
     assert hi == pytest.approx(data["critical_speeds"][1], abs=1e-5)
     assert png.stat().st_size > 0
+    assert data["tip"] == "rigid" and data["solver"] in ("pardiso", "cholmod", "superlu")
 
 
 def test_solid_bad_element_size(capsys):
@@ -28,7 +29,8 @@ def test_solid_bad_element_size(capsys):
     assert "element_size=0.0" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("argv", [["--element", "hex8"], ["--preset", "round"]])
+@pytest.mark.parametrize("argv", [["--element", "hex8"], ["--preset", "round"],
+                                  ["--tip", "soft"], ["--solver", "mumps"]])
 def test_solid_bad_choice(argv, capsys):
     assert main(["solid", *argv]) == 2  # one line on stderr, exit status 2
     assert "invalid choice" in capsys.readouterr().err
