@@ -4,7 +4,8 @@ Rows: Tables 4.1 and 4.2 (ANSYS, 3-D solid, Galerkin beam), the rotating-frame
 critical speeds against Table 4.3, and the flutter/veering answer for the
 asymmetric system.  Figures: mode shapes (Figs. 4.2-4.3 style), the 3-D
 Campbell diagram in both frames and the 3-D/beam comparison (Fig. 4.6 style).
-The mesh is 3 mm serendipity hexahedra (a few seconds); the tests check 2 mm.
+The mesh is 3 mm serendipity hexahedra with the rigid tip (the 1 mm mesh takes minutes per
+system on this shared machine; the slow tests check it against Tables 4.1/4.2).
 """
 
 from __future__ import annotations
