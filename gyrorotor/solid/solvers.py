@@ -9,8 +9,12 @@ Three back ends behind one interface, :func:`factorize`:
   it builds against ``libsuitesparse-dev``), supernodal Cholesky, METIS/AMD.
 - ``"superlu"``: scipy's SuperLU (LU with MMD on A^T + A), always available.
 
-``"auto"`` takes the first importable one in that order.  Every solve does
-one step of iterative refinement: the stiff tip body makes K ill-conditioned.
+``"auto"`` takes SuperLU below :data:`SMALL` unknowns (measured, asymmetric
+system, 3 mm, 9885 dofs: SuperLU 0.38 s, PARDISO 1.6 s) and otherwise the
+first importable one in that order (1 mm, 99414 dofs: PARDISO 22.7 s,
+CHOLMOD 74 s; SuperLU took 78 s already at 2 mm / 58.5k dofs).  A solve can
+do one step of iterative refinement (a stiff elastic tip body makes K
+ill-conditioned).
 ``benchmarks/bench_solid.py`` measures the three side by side.
 """
 
@@ -22,9 +26,11 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["Factorisation", "SolverName", "available", "factorize"]
+__all__ = ["SMALL", "Factorisation", "SolverName", "available", "factorize"]
 
 SolverName = Literal["auto", "pardiso", "cholmod", "superlu"]
+#: Below this many unknowns ``"auto"`` uses SuperLU (faster there, see above).
+SMALL = 20000
 _ORDER = ("pardiso", "cholmod", "superlu")
 
 
@@ -88,7 +94,7 @@ class Factorisation:
         if not definite:
             have = tuple(h for h in have if h != "cholmod")
         if solver == "auto":
-            solver = have[0]
+            solver = "superlu" if A.shape[0] < SMALL else have[0]
         elif solver not in have:
             raise ValueError(f"solver={solver!r} is not importable here (or cannot factorise an "
                              f"indefinite matrix); available: {have}")
@@ -146,7 +152,8 @@ def factorize(A: sp.spmatrix, solver: SolverName = "auto", definite: bool = True
     A : scipy.sparse matrix
         Symmetric positive definite matrix.
     solver : {"auto", "pardiso", "cholmod", "superlu"}
-        Back end; ``"auto"`` is the first of :func:`available`.
+        Back end; ``"auto"`` is SuperLU below :data:`SMALL` unknowns, else the
+        first of :func:`available`.
     definite : bool
         False for an indefinite symmetric ``A`` (see :class:`Factorisation`).
     refine : bool

@@ -99,11 +99,18 @@ def test_every_solver_back_end_gives_the_same_static_state(name):
     assert m.matrices.u0 == pytest.approx(u0, rel=1e-9, abs=1e-12 * abs(u0).max())
 
 
-def test_indefinite_matrix_is_not_given_to_cholmod():
-    A = sp.diags([1.0, -2.0, 3.0]).tocsr()
-    fac = factorize(A, "auto", definite=False)
-    assert fac.name != "cholmod"
-    assert fac.solve(np.array([1.0, -2.0, 3.0])) == pytest.approx([1.0, 1.0, 1.0])
+@pytest.mark.parametrize("name", [n for n in available() if n != "cholmod"])
+def test_indefinite_matrix_solves_and_is_not_given_to_cholmod(name):
+    A = sp.diags([1.0, -2.0, 3.0]).tocsr() + sp.csr_matrix(np.full((3, 3), 0.1))
+    fac = factorize(A, name, definite=False)
+    assert fac.solve(A @ np.ones(3)) == pytest.approx(np.ones(3), rel=1e-12)
+    if "cholmod" in available():
+        with pytest.raises(ValueError, match="indefinite"):
+            factorize(A, "cholmod", definite=False)
+
+
+def test_auto_takes_superlu_for_small_systems():
+    assert factorize(sp.identity(10, format="csr")).name == "superlu"
 
 
 def test_unknown_solver_is_rejected():
