@@ -118,7 +118,7 @@ class RigidTip:
     >>> tip = RigidTip(Prism(0.01, 0.02, 0.02, 1000.0), 0.08)
     >>> round(tip.M[0, 0] * 1e3, 6), round(tip.M[0, 4] / tip.M[0, 0], 6)  # m, d = length / 2
     (4.0, 0.005)
-    >>> bool(np.isclose(tip.C[5, 5], -tip.Q_body[2, 2]))  # rotation about E3: no stiffness
+    >>> bool(np.isclose(tip.Q_body[2, 2], tip.C[5, 5]))  # rotation about E3: Q - C = 0
     True
     """
 

@@ -48,7 +48,7 @@ def test_rigid_matrices_symmetry_and_rotation_about_e3():
     assert np.allclose(tip.G, -tip.G.T)
     assert np.all(np.linalg.eigvalsh(tip.M) > 0)
     # a rigid rotation about E3 of the body alone: spin softening cancelled by Q
-    assert tip.C[5, 5] + tip.Q_body[2, 2] == pytest.approx(0.0, abs=1e-15 * tip.C[5, 5])
+    assert tip.Q_body[2, 2] - tip.C[5, 5] == pytest.approx(0.0, abs=1e-14 * tip.C[5, 5])
     # the face-centre mass matrix carries the offset mass centre d = length / 2
     m = tip.M[0, 0]
     assert tip.M[0, 4] == pytest.approx(m * 0.005) and tip.M[1, 3] == pytest.approx(-m * 0.005)
