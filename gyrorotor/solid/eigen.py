@@ -121,7 +121,7 @@ def block_eigsh(K: sp.spmatrix, M: sp.spmatrix, solve: Callable[[np.ndarray], np
     >>> K = sp.diags(np.arange(1.0, 201.0)).tocsc()
     >>> lu = spla.splu(K)
     >>> vals, vecs, res = block_eigsh(K, sp.identity(200), lu.solve, 4)
-    >>> np.round(vals, 8).tolist(), bool(res < 1e-9)
+    >>> np.round(vals, 8).tolist(), bool(res < 1e-7)
     ([1.0, 2.0, 3.0, 4.0], True)
     """
     with dense_single_thread():

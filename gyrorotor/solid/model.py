@@ -87,8 +87,8 @@ class SolidModel:
     >>> from gyrorotor.model.sections import Rectangle
     >>> m = SolidModel.from_geometry(Rectangle(4e-3, 4e-3), 0.04, Material(70e9, 26.3e9, 2700.0),
     ...                              element_size=4e-3)
-    >>> m.stationary_modes(2).kinds
-    ('bending-1', 'bending-2')
+    >>> sorted(m.stationary_modes(2).kinds)  # a square section: a degenerate pair
+    ['bending-1', 'bending-2']
     """
 
     params: BeamTipBody

@@ -116,7 +116,7 @@ class RigidTip:
     Examples
     --------
     >>> tip = RigidTip(Prism(0.01, 0.02, 0.02, 1000.0), 0.08)
-    >>> round(tip.M[0, 0] * 1e3, 6), round(tip.M[0, 4] / tip.M[0, 0], 6)  # m, d = length / 2
+    >>> round(float(tip.M[0, 0]) * 1e3, 6), round(float(tip.M[0, 4] / tip.M[0, 0]), 6)  # m, d
     (4.0, 0.005)
     >>> bool(np.isclose(tip.Q_body[2, 2], tip.C[5, 5]))  # rotation about E3: Q - C = 0
     True
@@ -164,7 +164,7 @@ def tie(points: np.ndarray, face: np.ndarray, length: float, keep: np.ndarray) -
     --------
     >>> pts = np.array([[0.0, 1.0], [0.0, 0.0], [1.0, 1.0]])  # two nodes on the face x3 = 1
     >>> E = tie(pts, np.array([0, 1]), 1.0, np.array([], dtype=int)).toarray()
-    >>> E[4, 5]  # u2 of the node at x1 = 1 from theta3: (e3 x e1) . e2
+    >>> float(E[4, 5])  # u2 of the node at x1 = 1 from theta3: (e3 x e1) . e2
     1.0
     """
     n = points.shape[1]
