@@ -88,6 +88,8 @@ class Matrices:
     expand : scipy.sparse.csr_matrix
         Nodal displacement ``u = expand @ q`` of a coordinate vector q (the
         selection of the free dofs, plus the rigid tie of the end face).
+    rigid : Prism, Cylinder or None
+        The rigid tip body, whose 6 coordinates ``(a, theta)`` come last.
 
     Examples
     --------
@@ -112,6 +114,7 @@ class Matrices:
     lu: object
     node_mass: np.ndarray
     expand: sp.csr_matrix
+    rigid: object = None
 
     @property
     def solver(self) -> str:
@@ -490,5 +493,5 @@ def assemble(
         M=restrict(terms["M"], body_part("M")), K=K, G=restrict(terms["G"], body_part("G")),
         C=restrict(terms["C"], body_part("C")), K_sigma=restrict(Ks_full, Q),
         K_shear=restrict(terms["K_shear"]), f=fred, u0=u0, free=free, basis=scalar, lu=fac,
-        node_mass=terms["M"].diagonal()[::3].copy(), expand=expand,
+        node_mass=terms["M"].diagonal()[::3].copy(), expand=expand, rigid=rigid,
     )

@@ -148,6 +148,28 @@ class SolidModes:
         return modes_plot(self, index, ax=ax)
 
 
+def _body_faces(body, length: float, r: np.ndarray, scale: float) -> list[np.ndarray]:
+    """Faces (mm) of the rigid tip body displaced by ``u = a + theta x s`` (times ``scale``)."""
+    from gyrorotor.model.geometry import Prism
+
+    if isinstance(body, Prism):
+        x = np.array([-1, 1, 1, -1]) * body.size1 / 2
+        y = np.array([-1, -1, 1, 1]) * body.size2 / 2
+    else:
+        t = np.linspace(0.0, 2 * np.pi, 24, endpoint=False)
+        x, y = body.diameter / 2 * np.cos(t), body.diameter / 2 * np.sin(t)
+    rings = [np.column_stack([x, y, np.full(x.size, z)]) for z in (0.0, body.length)]
+    a, theta = np.real(r[:3]), np.real(r[3:])
+
+    def moved(s):
+        return (s + scale * (a + np.cross(theta, s)) + [0.0, 0.0, length]) * 1e3
+
+    lo, hi = moved(rings[0]), moved(rings[1])
+    n = x.size
+    sides = [np.array([lo[k], lo[(k + 1) % n], hi[(k + 1) % n], hi[k]]) for k in range(n)]
+    return [lo, hi, *sides]
+
+
 def modes_plot(modes: SolidModes, index: int = 0, ax=None):
     """Surface of the deformed beam and tip body for one mode, coloured by |u|.
 
@@ -203,6 +225,12 @@ def modes_plot(modes: SolidModes, index: int = 0, ax=None):
 
     coll = Poly3DCollection(p.T[outer], facecolors=cm.jet(mag), edgecolors="k", linewidths=0.1)
     ax.add_collection3d(coll)
+    body = model.matrices.rigid
+    if body is not None:  # the rigid tip body, moved by its 6 coordinates
+        faces_b = _body_faces(body, model.mesh.length, modes.shapes[-6:, index], scale)
+        ax.add_collection3d(Poly3DCollection(faces_b, facecolors="0.6", edgecolors="k",
+                                             linewidths=0.3, alpha=0.6))
+        p = np.hstack([p, np.vstack(faces_b).T])
     lo, hi = p.min(axis=1), p.max(axis=1)
     span = (hi - lo).max() / 2
     mid = (hi + lo) / 2
