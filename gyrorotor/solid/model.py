@@ -49,7 +49,7 @@ from gyrorotor.model.geometry import Cylinder, Material, Prism
 from gyrorotor.model.params import BeamTipBody, from_geometry
 from gyrorotor.model.sections import Circle, CircularTube, Rectangle, RectangularTube
 from gyrorotor.solid.assembly import ElementKind, Matrices, RegionMaterial, assemble
-from gyrorotor.solid.eigen import block_eigsh, dense_single_thread, m_orthonormal
+from gyrorotor.solid.eigen import dense_single_thread, m_orthonormal
 from gyrorotor.solid.mesh import SolidMesh, build_mesh
 from gyrorotor.solid.modes import SolidModes, classify
 from gyrorotor.solid.reduced import ReducedSolid, section_rows
@@ -220,11 +220,11 @@ class SolidModel:
         have = self._cache.get("modes")
         if have is None or have[0].size < count:
             mats = self.matrices
+            # ARPACK shift-invert Lanczos with the factorisation of K; measured faster than
+            # the block Krylov of gyrorotor.solid.eigen at every size tried (bench_solid.py)
+            op = spla.LinearOperator(mats.K.shape, matvec=mats.solve, dtype=float)
             k = min(max(count, 12), mats.ndof - 2)
-            vals, vecs, res = block_eigsh(mats.K, mats.M, mats.solve, k)
-            if res > 1e-6:
-                warnings.warn(f"stationary modes: residual {res:.2g} > 1e-6", ReductionWarning,
-                              stacklevel=2)
+            vals, vecs = spla.eigsh(mats.K, k=k, M=mats.M, sigma=0.0, OPinv=op, tol=1e-12)
             order = np.argsort(vals)
             have = (vals[order], vecs[:, order])
             self._cache["modes"] = have
