@@ -2,14 +2,24 @@
 
 :class:`SolidModel` assembles the energy terms of :mod:`gyrorotor.solid.forms`
 on a structured quadratic-hexahedron mesh (:mod:`gyrorotor.solid.mesh`), with
-the face x3 = 0 clamped to the rotating frame.  The tip body is a **stiff
-elastic block** (Young's modulus ``tip_stiffness`` times the beam's): it is
-meshed conformally with the beam, its centrifugal pre-stress and stress
-stiffness come out of the same forms, and no rigid-body constraint
-equations are needed.  The default 1e3 (the ANSYS model of Sec. 4.2 used
-1e5) changes the first eight frequencies by less than 2e-5 against 1e5,
-while 1e5 makes K so ill-conditioned that the eigenvalues carry about 1e-6
-of round-off noise (measured), which would hide the reduction error.
+the face x3 = 0 clamped to the rotating frame.  The tip body is either
+
+- ``tip="rigid"`` (the default): a rigid body tied to the beam's end face
+  (:mod:`gyrorotor.solid.rigid`, its mass, first moment and inertia tensor
+  about the face centre, and its rotational stress stiffness).  Any tip body
+  fits any section (a Prism on a circular tube, a Cylinder on a rectangular
+  one), the tip needs no elements (about 40 % fewer dofs for Table 2.1) and
+  K is well conditioned; or
+- ``tip="elastic"``: a **stiff elastic block** (Young's modulus
+  ``tip_stiffness`` times the beam's) meshed conformally with the beam,
+  which needs a Prism on a rectangular section or a Cylinder on a circular
+  one.  Its tip flexibility is the residual difference to the rigid tip.
+
+The dissertation's ANSYS model (Sec. 4.2) is the elastic kind: it meshed the
+tip body with a Young's modulus 1e5 times the beam's, i.e. it approximated a
+rigid body by a stiff elastic one.  A rigid tie is the limit it aimed at, so
+it is the default; the ill-conditioning of 1e5 (eigenvalues carry about
+1e-6 of round-off) is why the elastic kind defaults to 1e3.
 
 Speeds follow the units rule of :mod:`gyromembrane.units`: a plain float is
 nondimensional with the beam scale of the same geometry (Eq. 2.10,
@@ -39,9 +49,11 @@ from gyrorotor.model.geometry import Cylinder, Material, Prism
 from gyrorotor.model.params import BeamTipBody, from_geometry
 from gyrorotor.model.sections import Circle, CircularTube, Rectangle, RectangularTube
 from gyrorotor.solid.assembly import ElementKind, Matrices, RegionMaterial, assemble
+from gyrorotor.solid.eigen import dense_single_thread, m_orthonormal
 from gyrorotor.solid.mesh import SolidMesh, build_mesh
 from gyrorotor.solid.modes import SolidModes, classify
 from gyrorotor.solid.reduced import ReducedSolid, section_rows
+from gyrorotor.solid.solvers import SolverName, factorize
 
 __all__ = ["ReductionWarning", "SolidModel"]
 
@@ -75,8 +87,8 @@ class SolidModel:
     >>> from gyrorotor.model.sections import Rectangle
     >>> m = SolidModel.from_geometry(Rectangle(4e-3, 4e-3), 0.04, Material(70e9, 26.3e9, 2700.0),
     ...                              element_size=4e-3)
-    >>> m.stationary_modes(2).kinds
-    ('bending-1', 'bending-2')
+    >>> sorted(m.stationary_modes(2).kinds)  # a square section: a degenerate pair
+    ['bending-1', 'bending-2']
     """
 
     params: BeamTipBody
@@ -98,6 +110,8 @@ class SolidModel:
         element: ElementKind = "hex27",
         tip_stiffness: float = 1e3,
         intorder: int = 4,
+        tip: str = "rigid",
+        solver: SolverName = "auto",
     ) -> SolidModel:
         """Mesh and assemble the beam of ``section`` with its tip body (SI inputs).
 
@@ -111,8 +125,8 @@ class SolidModel:
             Beam material; Poisson's ratio ``E / (2 G) - 1`` (0.325 for
             Table 2.1) unless ``material.poisson`` is given.
         tip_body : Prism or Cylinder, optional
-            Tip body (a Prism with rectangular sections, a Cylinder with
-            circular ones), a stiff elastic block of its own density.
+            Tip body of its own density (any kind on any section with
+            ``tip="rigid"``).
         element_size : float
             Largest element edge in the beam, m (> 0, at most L / 2).
         order : int
@@ -120,9 +134,15 @@ class SolidModel:
         element : {"hex27", "hex20"}
             27-node Lagrange or 20-node serendipity hexahedra.
         tip_stiffness : float
-            Tip-body Young's modulus over the beam's, >= 1.
+            Tip-body Young's modulus over the beam's, >= 1 (``tip="elastic"``).
         intorder : int
             Quadrature degree (4: 3 Gauss points per direction).
+        tip : {"rigid", "elastic"}
+            Rigid tip body tied to the end face, or a stiff elastic block
+            (see the module docstring).
+        solver : {"auto", "pardiso", "cholmod", "superlu"}
+            Sparse Cholesky/LU of K (:mod:`gyrorotor.solid.solvers`); the one
+            that ran is ``model.matrices.solver``.
 
         Returns
         -------
@@ -150,13 +170,17 @@ class SolidModel:
             raise ValueError(f"tip_stiffness={tip_stiffness!r} is invalid: must be >= 1")
         if element not in ("hex27", "hex20"):
             raise ValueError(f"element={element!r} is unknown; valid: 'hex27', 'hex20'")
+        if tip not in ("rigid", "elastic"):
+            raise ValueError(f"tip={tip!r} is unknown; valid: 'rigid', 'elastic'")
         params = from_geometry(section, length, material, tip_body)
-        mesh = build_mesh(section, length, tip_body, element_size)
+        rigid = tip == "rigid" and tip_body is not None
+        mesh = build_mesh(section, length, None if rigid else tip_body, element_size)
         beam = RegionMaterial(material.E, material.nu, material.density)
-        tip = None
-        if tip_body is not None:
-            tip = RegionMaterial(material.E * tip_stiffness, material.nu, tip_body.density)
-        mats = assemble(mesh, beam, tip, kind=element, intorder=intorder)
+        elastic = None
+        if tip_body is not None and not rigid:
+            elastic = RegionMaterial(material.E * tip_stiffness, material.nu, tip_body.density)
+        mats = assemble(mesh, beam, elastic, kind=element, intorder=intorder,
+                        rigid=tip_body if rigid else None, solver=solver)
         return cls(params, mesh, mats, element, float(element_size))
 
     # ----------------------------------------------------------------- units
@@ -196,10 +220,11 @@ class SolidModel:
         have = self._cache.get("modes")
         if have is None or have[0].size < count:
             mats = self.matrices
+            # ARPACK shift-invert Lanczos with the factorisation of K; measured faster than
+            # the block Krylov of gyrorotor.solid.eigen at every size tried (bench_solid.py)
             op = spla.LinearOperator(mats.K.shape, matvec=mats.solve, dtype=float)
-            k = max(count, 12)
-            vals, vecs = spla.eigsh(mats.K, k=min(k, mats.ndof - 2), M=mats.M, sigma=0.0,
-                                    OPinv=op, tol=1e-12)
+            k = min(max(count, 12), mats.ndof - 2)
+            vals, vecs = spla.eigsh(mats.K, k=k, M=mats.M, sigma=0.0, OPinv=op, tol=1e-12)
             order = np.argsort(vals)
             have = (vals[order], vecs[:, order])
             self._cache["modes"] = have
@@ -211,42 +236,77 @@ class SolidModel:
                           model=self)
 
     # -------------------------------------------------------------- reduction
-    def reduced(self, modes: int = 40) -> ReducedSolid:
+    def reduced(self, modes: int = 30, corrections: int | None = None,
+                second: int | None = None) -> ReducedSolid:
         """The model reduced onto ``modes`` stationary modes plus static corrections.
 
-        The basis is the first ``modes`` stationary modes, the static
-        centrifugal shape and the static responses ``K^-1 A phi_i`` of the
-        lowest (up to 12) modes to the speed-dependent terms ``A = C,
-        K_sigma, G`` (component-mode style), M-orthonormalised.
+        The basis is the first ``modes`` stationary modes Phi, the static
+        centrifugal shape u0 and the static responses ``K^-1 A Phi_c`` of the
+        lowest ``corrections`` modes to the two speed-dependent terms, ``A =
+        K_sigma - C`` (the W^2 stiffness) and ``A = G`` (one block of a
+        Krylov sequence in ``K^-1 A``), the second block ``K^-1 A_j K^-1 A_i
+        phi`` of the lowest ``second`` modes, M-orthonormalised (unit columns
+        first) with dependent directions dropped.
+
+        Measured on the asymmetric system, 5 mm mesh, against the full sparse
+        quadratic eigenproblem (first ten eigenvalues, W = 0 / 10 / 30): the
+        defaults (30 modes, 30 corrections, 12 second-order; 133
+        coordinates) miss by 1.4e-11 / 2.9e-9 / 3.4e-8; without the second
+        block 6.4e-8 at W = 10 and 2.2e-6 at W = 30.
 
         Parameters
         ----------
         modes : int
             Stationary modes kept, >= 1.
+        corrections : int, optional
+            Modes whose static corrections are added, 0 <= corrections <=
+            modes (default: all of them).
+        second : int, optional
+            Lowest modes that also get the second Krylov block, 0 <= second
+            <= corrections (default ``min(12, corrections)``).
 
         Returns
         -------
         ReducedSolid
+
+        Examples
+        --------
+        >>> from gyrorotor.model.geometry import Material
+        >>> from gyrorotor.model.sections import Rectangle
+        >>> m = SolidModel.from_geometry(Rectangle(4e-3, 4e-3), 0.04,
+        ...                              Material(70e9, 26.3e9, 2700.0), element_size=4e-3)
+        >>> m.reduced(6, second=0).ndof  # 6 modes, u0, 2 x 6 corrections
+        19
         """
         modes = check_count("modes", modes)
-        key = ("reduced", modes)
+        if corrections is None:
+            corrections = modes
+        if (isinstance(corrections, bool) or not isinstance(corrections, int | np.integer)
+                or not 0 <= corrections <= modes):
+            raise ValueError(f"corrections={corrections!r} is invalid: must be an int in "
+                             f"[0, modes = {modes}]")
+        if second is None:
+            second = min(12, corrections)
+        if (isinstance(second, bool) or not isinstance(second, int | np.integer)
+                or not 0 <= second <= corrections):
+            raise ValueError(f"second={second!r} is invalid: must be an int in "
+                             f"[0, corrections = {corrections}]")
+        key = ("reduced", modes, int(corrections), int(second))
         if key in self._cache:
             return self._cache[key]
         mats = self.matrices
         Phi = self.stationary_modes(modes).shapes
-        # static corrections of the speed-dependent terms for the lowest modes
-        low = Phi[:, : min(modes, 12)]
-        extra = [mats.u0[:, None]]
-        for A in (mats.C, mats.K_sigma, mats.G):
-            rhs = A @ low
-            extra.append(np.column_stack([mats.solve(rhs[:, j]) for j in range(rhs.shape[1])]))
-        X = np.column_stack(extra)
-        X -= Phi @ (Phi.T @ (mats.M @ X))
-        # M-orthonormal complement (drop numerically dependent directions)
-        g = X.T @ (mats.M @ X)
-        ev, Q = np.linalg.eigh(0.5 * (g + g.T))
-        keep = ev > 1e-12 * ev.max()
-        X = X @ (Q[:, keep] / np.sqrt(ev[keep]))
+        low = Phi[:, :corrections]
+        X = mats.u0[:, None]
+        if corrections:
+            A = mats.K_sigma - mats.C
+            X1 = mats.solve(np.column_stack([A @ low, mats.G @ low]))
+            X = np.column_stack([X, X1])
+            if second:
+                L2 = np.column_stack([X1[:, :second], X1[:, corrections:corrections + second]])
+                X = np.column_stack([X, mats.solve(np.column_stack([A @ L2, mats.G @ L2]))])
+        with dense_single_thread():
+            X = m_orthonormal(X, mats.M, Phi, drop=1e-13)
         V = np.column_stack([Phi, X])
         w = self.frequency_scale
         proj = lambda A: V.T @ (A @ V)  # noqa: E731
@@ -267,7 +327,7 @@ class SolidModel:
         if "rows" not in self._cache:
             b = self.matrices.basis
             self._cache["rows"] = section_rows(np.asarray(b.doflocs), self.matrices.node_mass,
-                                               self.mesh.length, 3 * b.N, self.matrices.free)
+                                               self.mesh.length, self.matrices.expand)
         return self._cache["rows"]
 
     def full_eigenvalues(self, speed: object, count: int = 10) -> np.ndarray:
@@ -289,15 +349,12 @@ class SolidModel:
         W = float(self.speed(speed))
         count = check_count("count", count)
         mats, w = self.matrices, self.frequency_scale
-        Kt = (mats.K / (w * w) + W * W * (mats.K_sigma - mats.C)).tocsc()
+        Kt = mats.K / (w * w) + W * W * (mats.K_sigma - mats.C)
         if W == 0:
             solve = lambda b: w * w * mats.solve(b)  # noqa: E731
-        else:
-            lu = spla.splu(Kt, permc_spec="MMD_AT_PLUS_A")
-
-            def solve(b):  # one step of iterative refinement (stiff tip body)
-                x = lu.solve(b)
-                return x + lu.solve(b - Kt @ x)
+        else:  # indefinite above the first critical speed
+            solve = factorize(Kt, mats.lu.name if mats.lu.name != "cholmod" else "auto",
+                              definite=False, refine=mats.lu.refine).solve
         n = mats.ndof
         G, M = W * mats.G, mats.M
 
@@ -314,7 +371,7 @@ class SolidModel:
         lam = lam[np.lexsort((lam.real, np.abs(lam)))][:count]
         return lam[np.lexsort((lam.real, lam.imag))]
 
-    def reduction_error(self, speeds, count: int = 10, modes: int = 40) -> float:
+    def reduction_error(self, speeds, count: int = 10, modes: int = 30) -> float:
         """Largest relative error of the reduced against the full eigenvalues.
 
         Parameters
@@ -341,7 +398,7 @@ class SolidModel:
         return worst
 
     # --------------------------------------------------------------- speeds
-    def critical_speeds(self, count: int = 6, modes: int = 40) -> np.ndarray:
+    def critical_speeds(self, count: int = 6, modes: int = 30) -> np.ndarray:
         """The first ``count`` nondimensional critical speeds (``det(K_total) = 0``).
 
         Multiply by :attr:`frequency_scale` for rad/s.  Torsion and axial
@@ -368,7 +425,7 @@ class SolidModel:
                           ReductionWarning, stacklevel=2)
         return speeds[:count]
 
-    def campbell(self, speeds, count: int = 8, modes: int = 40):
+    def campbell(self, speeds, count: int = 8, modes: int = 30):
         """Tracked Campbell diagram in the rotating and inertial frames.
 
         Parameters
