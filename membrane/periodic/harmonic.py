@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import functools
 import math
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -30,7 +31,8 @@ import numpy as np
 from membrane.actuator.membrane import CircularMembrane
 
 __all__ = [
-    "HarmonicSystem", "differentiation_matrix", "harmonic_system", "resample", "scaled_function",
+    "HarmonicSystem", "damped_newton", "differentiation_matrix", "harmonic_system", "resample",
+    "scaled_function",
     "tail_error",
 ]
 
@@ -273,29 +275,68 @@ class HarmonicSystem:
         >>> bool(np.allclose(lam, mem.prestretch))
         True
         """
-        lam = np.array(lam, dtype=float)
-        limit = self.membrane.max_stretch
-        for _ in range(max_iter):
-            r, j = self.jacobian(lam, q)
-            r, j = np.asarray(r, dtype=float).ravel(), np.asarray(j, dtype=float)
-            if not (np.all(np.isfinite(r)) and np.all(np.isfinite(j))):
+        return damped_newton(self, np.array(lam, dtype=float), q, len(lam), tol, max_iter)
+
+
+def damped_newton(system: Any, z: np.ndarray, q: np.ndarray, stretches: int, tol: float,
+                  max_iter: int) -> np.ndarray | None:
+    """Newton on ``system.jacobian``/``system.residual`` at fixed ``q``, None if it fails.
+
+    Steps are halved while they leave the admissible set: every unknown positive, and the
+    first ``stretches`` unknowns (the stretch samples) below the lock-up stretch.
+    Shared by :class:`HarmonicSystem` and the viscoelastic system of
+    :mod:`membrane.periodic.viscous`.
+
+    Parameters
+    ----------
+    system : HarmonicSystem or ViscousHarmonicSystem
+        Has ``jacobian(z, q)``, ``residual(z, q)`` and ``membrane``.
+    z : numpy.ndarray
+        Initial unknowns (float, not modified).
+    q : numpy.ndarray
+        ``[omega, dc, ac]``.
+    stretches : int
+        How many leading unknowns are stretch samples (bounded by the lock-up).
+    tol : float
+        Tolerance on the Newton step (relative).
+    max_iter : int
+        Largest number of iterations.
+
+    Returns
+    -------
+    numpy.ndarray or None
+
+    Examples
+    --------
+    >>> import membrane as m
+    >>> hs = harmonic_system(m.CircularMembrane(m.NeoHookean(), chi=1.0), (1.0,), (), 4, 1)
+    >>> lam = damped_newton(hs, np.full(9, 1.3), np.array([1.0, 0.0, 0.0]), 9, 1e-12, 40)
+    >>> bool(np.allclose(lam, hs.membrane.prestretch))
+    True
+    """
+    limit = system.membrane.max_stretch
+    for _ in range(max_iter):
+        r, j = system.jacobian(z, q)
+        r, j = np.asarray(r, dtype=float).ravel(), np.asarray(j, dtype=float)
+        if not (np.all(np.isfinite(r)) and np.all(np.isfinite(j))):
+            return None
+        try:
+            step = np.linalg.solve(j, r)
+        except np.linalg.LinAlgError:
+            return None
+        scale = 1.0
+        while (np.any(z - scale * step <= 0)
+               or np.any(z[:stretches] - scale * step[:stretches] >= limit)):
+            scale *= 0.5
+            if scale < 1e-6:
                 return None
-            try:
-                step = np.linalg.solve(j, r)
-            except np.linalg.LinAlgError:
-                return None
-            scale = 1.0
-            while np.any(lam - scale * step <= 0) or np.any(lam - scale * step >= limit):
-                scale *= 0.5
-                if scale < 1e-6:
-                    return None
-            lam = lam - scale * step
-            if scale == 1.0 and np.linalg.norm(step) <= tol * (1 + np.linalg.norm(lam)):
-                r = np.asarray(self.residual(lam, q), dtype=float).ravel()
-                ok = np.all(np.isfinite(r)) and np.linalg.norm(r) <= 1e4 * tol * (
-                    1 + np.linalg.norm(lam))
-                return lam if ok else None
-        return None
+        z = z - scale * step
+        if scale == 1.0 and np.linalg.norm(step) <= tol * (1 + np.linalg.norm(z)):
+            r = np.asarray(system.residual(z, q), dtype=float).ravel()
+            ok = np.all(np.isfinite(r)) and np.linalg.norm(r) <= 1e4 * tol * (
+                1 + np.linalg.norm(z))
+            return z if ok else None
+    return None
 
 
 def scaled_function(system: HarmonicSystem, name: str, q0: np.ndarray) -> ca.Function:

@@ -39,7 +39,13 @@ import casadi as ca
 import numpy as np
 
 from membrane.actuator.membrane import CircularMembrane
-from membrane.periodic.harmonic import PARAMETERS, differentiation_matrix, resample, tail_error
+from membrane.periodic.harmonic import (
+    PARAMETERS,
+    damped_newton,
+    differentiation_matrix,
+    resample,
+    tail_error,
+)
 
 __all__ = ["ViscousHarmonicSystem", "branch_dissipation", "check_viscous", "viscous_system"]
 
@@ -376,30 +382,7 @@ class ViscousHarmonicSystem:
         >>> bool(np.allclose(z, mem.prestretch))
         True
         """
-        z = np.array(z, dtype=float)
-        limit = self.membrane.max_stretch
-        for _ in range(max_iter):
-            r, j = self.jacobian(z, q)
-            r, j = np.asarray(r, dtype=float).ravel(), np.asarray(j, dtype=float)
-            if not (np.all(np.isfinite(r)) and np.all(np.isfinite(j))):
-                return None
-            try:
-                step = np.linalg.solve(j, r)
-            except np.linalg.LinAlgError:
-                return None
-            scale = 1.0
-            while np.any(z - scale * step <= 0) or np.any(z[:self.n] - scale * step[:self.n]
-                                                          >= limit):
-                scale *= 0.5
-                if scale < 1e-6:
-                    return None
-            z = z - scale * step
-            if scale == 1.0 and np.linalg.norm(step) <= tol * (1 + np.linalg.norm(z)):
-                r = np.asarray(self.residual(z, q), dtype=float).ravel()
-                ok = np.all(np.isfinite(r)) and np.linalg.norm(r) <= 1e4 * tol * (
-                    1 + np.linalg.norm(z))
-                return z if ok else None
-        return None
+        return damped_newton(self, np.array(z, dtype=float), q, self.n, tol, max_iter)
 
 
 @functools.lru_cache(maxsize=32)
