@@ -250,9 +250,11 @@ class SolidModel:
 
         Measured on the asymmetric system, 5 mm mesh, against the full sparse
         quadratic eigenproblem (first ten eigenvalues, W = 0 / 10 / 30): the
-        defaults (30 modes, 30 corrections, 12 second-order; 133
-        coordinates) miss by 1.4e-11 / 2.9e-9 / 3.4e-8; without the second
-        block 6.4e-8 at W = 10 and 2.2e-6 at W = 30.
+        defaults (30 modes, 30 corrections, 4 second-order; 103
+        coordinates) miss by 1.3e-11 / 4.4e-9 / 6.6e-7, and by 8.2e-6 / 4.6e-5
+        at W = 45 / 60; with 12 second-order (133 coordinates, about twice the
+        cost per speed) 3.4e-8 at W = 30 and 3.1e-5 at W = 60; without the
+        second block 6.4e-8 at W = 10 and 2.2e-6 at W = 30.
 
         Parameters
         ----------
@@ -263,7 +265,7 @@ class SolidModel:
             modes (default: all of them).
         second : int, optional
             Lowest modes that also get the second Krylov block, 0 <= second
-            <= corrections (default ``min(12, corrections)``).
+            <= corrections (default ``min(4, corrections)``).
 
         Returns
         -------
@@ -286,7 +288,7 @@ class SolidModel:
             raise ValueError(f"corrections={corrections!r} is invalid: must be an int in "
                              f"[0, modes = {modes}]")
         if second is None:
-            second = min(12, corrections)
+            second = min(4, corrections)
         if (isinstance(second, bool) or not isinstance(second, int | np.integer)
                 or not 0 <= second <= corrections):
             raise ValueError(f"second={second!r} is invalid: must be an int in "
