@@ -218,10 +218,13 @@ def _pd_test(rho: np.ndarray) -> float:
     return float(np.real(np.prod(1.0 + rho)))
 
 
-def _locate_pd(system: HarmonicSystem, waveform: Waveform, q0: np.ndarray, i_q: int,
-               y0: np.ndarray, y1: np.ndarray, g0: float, g1: float,
-               method: FloquetMethod) -> tuple[np.ndarray, float, bool]:
-    """Regula falsi (Illinois) on ``(1 + rho1)(1 + rho2)`` between two branch points."""
+def _regula_falsi_pd(solve: Any, test: Any, q0: np.ndarray, i_q: int, y0: np.ndarray,
+                     y1: np.ndarray, g0: float, g1: float) -> tuple[np.ndarray, float, bool]:
+    """Illinois regula falsi on a period-doubling test between two branch points.
+
+    ``solve(z, q)`` corrects the orbit at parameters ``q`` (None if it fails) and
+    ``test(z, q)`` is ``prod (1 + rho_i)``; shared by the elastic and viscoelastic branches.
+    """
     a, b, ga, gb = 0.0, 1.0, g0, g1
     best = (y0[:-1], float(y0[-1]), False)
     side = 0
@@ -230,14 +233,13 @@ def _locate_pd(system: HarmonicSystem, waveform: Waveform, q0: np.ndarray, i_q: 
         y = (1 - w) * y0 + w * y1
         q = q0.copy()
         q[i_q] = y[-1]
-        lam = system.solve(y[:-1], q)
-        if lam is None:
+        z = solve(y[:-1], q)
+        if z is None:
             return best
-        g = _pd_test(floquet_multipliers(system, waveform.scaled(dc=q[1], ac=q[2]), lam, q,
-                                         method)[0])
-        best = (lam, float(y[-1]), False)
+        g = test(z, q)
+        best = (z, float(y[-1]), False)
         if abs(b - a) * abs(y1[-1] - y0[-1]) < 1e-11 or g == 0:
-            return lam, float(y[-1]), True
+            return z, float(y[-1]), True
         if g * ga > 0:
             a, ga = w, g
             if side == -1:
@@ -249,3 +251,15 @@ def _locate_pd(system: HarmonicSystem, waveform: Waveform, q0: np.ndarray, i_q: 
                 ga *= 0.5
             side = 1
     return best
+
+
+def _locate_pd(system: HarmonicSystem, waveform: Waveform, q0: np.ndarray, i_q: int,
+               y0: np.ndarray, y1: np.ndarray, g0: float, g1: float,
+               method: FloquetMethod) -> tuple[np.ndarray, float, bool]:
+    """Regula falsi (Illinois) on ``(1 + rho1)(1 + rho2)`` between two branch points."""
+
+    def test(lam: np.ndarray, q: np.ndarray) -> float:
+        wf = waveform.scaled(dc=q[1], ac=q[2])
+        return _pd_test(floquet_multipliers(system, wf, lam, q, method)[0])
+
+    return _regula_falsi_pd(system.solve, test, q0, i_q, y0, y1, g0, g1)

@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 
 from membrane.actuator.continuation import continuation
+from membrane.periodic.adaptive import _pd_test, _regula_falsi_pd
 from membrane.periodic.orbit import PeriodicAccuracyWarning, PeriodicOrbit, extrema
 from membrane.periodic.viscous import ViscousHarmonicSystem, viscous_system
 from membrane.periodic.viscous_floquet import multipliers
@@ -37,40 +38,13 @@ def _half_range(lam: np.ndarray) -> float:
     return 0.5 * (hi - lo)
 
 
-def _pd_test(rho: np.ndarray) -> float:
-    return float(np.real(np.prod(1.0 + rho)))
-
-
 def _locate_pd(system: ViscousHarmonicSystem, q0: np.ndarray, i_q: int, y0: np.ndarray,
                y1: np.ndarray, g0: float, g1: float,
                method: str) -> tuple[np.ndarray, float, bool]:
     """Illinois regula falsi on ``prod (1 + rho_i)`` between two branch points."""
-    a, b, ga, gb = 0.0, 1.0, g0, g1
-    best = (y0[:-1], float(y0[-1]), False)
-    side = 0
-    for _ in range(40):
-        w = a - ga * (b - a) / (gb - ga)
-        y = (1 - w) * y0 + w * y1
-        q = q0.copy()
-        q[i_q] = y[-1]
-        z = system.solve(y[:-1], q)
-        if z is None:
-            return best
-        g = _pd_test(multipliers(system, z, q, method)[0])
-        best = (z, float(y[-1]), False)
-        if abs(b - a) * abs(y1[-1] - y0[-1]) < 1e-11 or g == 0:
-            return z, float(y[-1]), True
-        if g * ga > 0:
-            a, ga = w, g
-            if side == -1:
-                gb *= 0.5
-            side = -1
-        else:
-            b, gb = w, g
-            if side == 1:
-                ga *= 0.5
-            side = 1
-    return best
+    return _regula_falsi_pd(
+        system.solve, lambda z, q: _pd_test(multipliers(system, z, q, method)[0]), q0, i_q,
+        y0, y1, g0, g1)
 
 
 def viscous_branch(orbit: PeriodicOrbit, parameter: str, bounds: tuple[float, float],
