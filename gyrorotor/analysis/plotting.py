@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from gyromembrane.style import STATE_STYLES, end_labels, legend, styled
+from gyromembrane.style import STATE_STYLES, end_labels, frequency_factor, legend, styled
 
 if TYPE_CHECKING:
     from gyrorotor.analysis.modes import Modes
@@ -150,9 +150,8 @@ def _units(params) -> tuple[float, float, str, str, str]:
             1.0, 1.0, "spin speed $\\hat\\Omega$ (-)", "frequency $\\omega$ (-)",
             "growth rate Re $\\lambda$ (-)",
         )
-    w = scales.frequency
-    return w * 60 / (2 * np.pi), w / (2 * np.pi), "spin speed (rpm)", "frequency (Hz)", (
-        "growth rate Re $\\lambda$ (1/s)")
+    rpm, hz = frequency_factor(scales)
+    return rpm, hz, "spin speed (rpm)", "frequency (Hz)", "growth rate Re $\\lambda$ (1/s)"
 
 
 def _states(result: SpeedSweep) -> np.ndarray:

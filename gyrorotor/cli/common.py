@@ -13,7 +13,7 @@ from dataclasses import fields, replace
 
 import numpy as np
 
-from gyromembrane.cli import CliError, Parser, Table, range_type
+from gyromembrane.cli import CliError, Table, range_type
 from gyromembrane.cli import output_options as _output_options
 from gyrorotor.model.params import ASYMMETRIC, SYMMETRIC, BeamTipBody
 
@@ -33,8 +33,6 @@ __all__ = [
 PRESETS: dict[str, BeamTipBody] = {"symmetric": SYMMETRIC, "asymmetric": ASYMMETRIC}
 _NAMES = tuple(f.name for f in fields(BeamTipBody) if f.name != "scales")
 
-
-_Parser = Parser  # one-line errors, exit status 2 (gyromembrane.cli)
 parse_range = range_type("range")
 parse_range.__doc__ = """``"start:stop:step"`` (inclusive) or ``"v1,v2,..."``, as an argparse type.
 

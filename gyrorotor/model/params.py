@@ -43,6 +43,7 @@ from gyrorotor.model.geometry import (
     RectangularTube,
     Section,
     TipBody,
+    cowper_box,
 )
 
 __all__ = [
@@ -301,9 +302,9 @@ ASYMMETRIC = BeamTipBody(
 def _table_2_1() -> dict[str, BeamTipBody]:
     # Table 2.1 as corrected in ERRATA.md: aluminium, L = 80 mm, d = half the body length
     material = Material(68.9e9, 26e9, 2710.0, poisson=0.3)
-    # The dissertation uses Cowper's square-box factor 160 (1 + nu) / (384 + 312 nu) for
-    # both systems; the rectangular tube's own box factors would be 0.3552 and 0.5155.
-    square_box = 160 * 1.3 / (384 + 312 * 0.3)
+    # The dissertation uses Cowper's square-box factor (m = n = 1: 160 (1 + nu) / (384 + 312 nu))
+    # for both systems; the rectangular tube's own box factors would be 0.3552 and 0.5155.
+    square_box = cowper_box(1.0, 1.0, 1.0, 1.0, material.poisson)
     return {
         "symmetric": from_geometry(
             RectangularTube(10.4e-3, 10.4e-3, 6e-3, 6e-3), 0.08, material,

@@ -220,7 +220,7 @@ class HybridMembrane:
             sol = an.solve_spectral(lam_a, self.prestretch, q)
         return sol
 
-    def _errors(self, lam_a: float, q: float, phi2: float) -> tuple[float, float]:
+    def _errors(self, lam_a: float, q: float) -> tuple[float, float]:
         """Estimated errors: of the stretches (``lam_r(R1+)``, profiles) and of phi^2."""
         if self.method == "spectral":
             err_q = self._spectral_solution(lam_a, q).error
@@ -238,7 +238,7 @@ class HybridMembrane:
                arr: dict[str, Any] | None = None) -> HybridPoint:
         phi = math.sqrt(max(phi2, 0.0))
         arr = self._profile_arrays(lam_a, q) if arr is None else arr
-        err_q, err_phi2 = self._errors(lam_a, q, phi2)
+        err_q, err_phi2 = self._errors(lam_a, q)
         return HybridPoint(
             stretch=float(lam_a), phi=phi, voltage=phi * self.voltage_scale,
             stable=bool(dphi2 > 0), taut=bool(arr["min_stress"] > 0 and phi2 >= 0),
@@ -496,7 +496,7 @@ class HybridMembrane:
 
     def _make_profile(self, lam: float, q: float, phi2: float, dphi2: float) -> HybridProfile:
         arr = self._profile_arrays(lam, q)
-        err_q, err_phi2 = self._errors(lam, q, phi2)
+        err_q, err_phi2 = self._errors(lam, q)
         # the voltage fixes phi^2: its error moves the active stretch by err / (d phi^2/d lam)
         err_inv = err_phi2 / dphi2 if dphi2 > 0 else math.inf
         err = max(err_q, err_inv)
