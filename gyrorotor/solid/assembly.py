@@ -17,7 +17,7 @@ import scipy.sparse as sp
 
 from gyrorotor.model.geometry import TipBody
 from gyrorotor.solid.mesh import SolidMesh
-from gyrorotor.solid.rigid import RigidTip, rigid_stress_stiffness, tie
+from gyrorotor.solid.rigid import _E3X, RigidTip, rigid_stress_stiffness, tie
 from gyrorotor.solid.solvers import SolverName, factorize
 
 __all__ = ["ElementKind", "Matrices", "RegionMaterial", "assemble", "element"]
@@ -206,7 +206,6 @@ def _scatter(edofs: np.ndarray, data: np.ndarray, n: int) -> sp.csr_matrix:
     return sp.coo_matrix((data.ravel(), (rows, cols)), shape=(n, n)).tocsr()
 
 
-_E3X = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])  # v . (e3 x u)
 
 
 def _blocks(grads: np.ndarray, mat: RegionMaterial) -> tuple[list, list]:

@@ -40,7 +40,6 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.linalg as sla
 import scipy.sparse.linalg as spla
 
 from gyromembrane.units import nondimensional
@@ -394,7 +393,7 @@ class SolidModel:
         worst = 0.0
         for W in np.atleast_1d(self.speed(speeds, "speeds")):
             full = self.full_eigenvalues(float(W), count)
-            lam = sla.eigvals(red.state_matrix(float(W)))
+            lam = red.eigenvalues(float(W))
             for z in full:
                 worst = max(worst, float(np.min(np.abs(lam - z)) / abs(z)))
         return worst

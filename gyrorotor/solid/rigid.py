@@ -45,7 +45,7 @@ from gyrorotor.model.geometry import Cylinder, Prism, TipBody
 
 __all__ = ["RigidTip", "moment_points", "rigid_stress_stiffness", "tie"]
 
-_E3X = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+_E3X = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])  # v . (e3 x u) = v^T _E3X u
 _P = np.diag([1.0, 1.0, 0.0])
 
 

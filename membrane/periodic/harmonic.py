@@ -422,8 +422,3 @@ def resample(samples: np.ndarray, n: int) -> np.ndarray:
     m = min(c.size, out.size)
     out[:m] = c[:m]
     return np.fft.irfft(out, n) * (n / samples.size)
-
-
-def harmonics_for(period_multiple: int, harmonics: int) -> int:
-    """Harmonics of a period-``k`` orbit that resolve the same forcing harmonics."""
-    return int(math.ceil(harmonics * period_multiple))

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from membrane.actuator.continuation import continuation
-from membrane.periodic.adaptive import _pd_test, _regula_falsi_pd
+from membrane.periodic.adaptive import LIMIT, _pd_test, _regula_falsi_pd
 from membrane.periodic.orbit import PeriodicAccuracyWarning, PeriodicOrbit, extrema
 from membrane.periodic.viscous import ViscousHarmonicSystem, viscous_system
 from membrane.periodic.viscous_floquet import multipliers
@@ -29,8 +29,6 @@ __all__ = ["viscous_branch"]
 
 _Q = {"omega": "omega", "phi_ac": "ac", "phi_dc": "dc"}
 _INDEX = {"omega": 0, "phi_ac": 2, "phi_dc": 1}
-#: Truncation error estimate at which a branch stops (harmonics too few).
-LIMIT = 1e-4
 
 
 def _half_range(lam: np.ndarray) -> float:
