@@ -407,7 +407,9 @@ class Gyroscope:
             _, rs = self._rows()
             v = self._harmonic[2]
             H = lambda w: rs @ np.linalg.solve(self._Z(w), v)  # noqa: E731
-        ph = np.exp(-1j * np.angle(H(wd)))
+        # the full model's response at wd is already solved (rs @ q1 of _harmonic)
+        h0 = H(wd) if two_mode else rs @ self._harmonic[3]
+        ph = np.exp(-1j * np.angle(h0))
         return np.array([0.5 * (ph * H(wd + x) + np.conj(ph * H(wd - x))) for x in wr])
 
     @single_threaded_blas
