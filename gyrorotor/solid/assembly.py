@@ -439,10 +439,13 @@ def assemble(
         terms, f = _forms(skmesh, mesh, materials, kind, intorder)
     else:
         raise ValueError(f"engine={engine!r} is unknown; valid: 'vectorised', 'forms'")
-    from skfem import Basis, ElementHex2, ElementHexS2
+    if engine == "vectorised":
+        scalar = whole  # the scalar basis of the whole mesh, already built
+    else:
+        from skfem import Basis, ElementHex2, ElementHexS2
 
-    scalar = Basis(skmesh, ElementHex2() if kind == "hex27" else ElementHexS2(),
-                   intorder=intorder)
+        scalar = Basis(skmesh, ElementHex2() if kind == "hex27" else ElementHexS2(),
+                       intorder=intorder)
     n = 3 * scalar.N
     pts = np.asarray(scalar.doflocs)
     clamped_s = np.nonzero(np.isclose(pts[2], 0.0))[0]
