@@ -14,6 +14,7 @@ import numpy as np
 
 from membrane.actuator.piecewise import PiecewiseWaveform
 from membrane.actuator.waveform import Waveform
+from membrane.periodic._inputs import rest_equilibrium
 from membrane.periodic.collocation import CollocationSystem, collocation_system
 
 __all__: list[str] = []
@@ -60,14 +61,9 @@ def guess_states(owner: str, system: CollocationSystem, guess: Any, omega: float
 def from_rest(owner: str, system: CollocationSystem, waveform: Any,
                omega: float) -> tuple[np.ndarray, np.ndarray]:
     """Newton from the rest state at the DC equilibrium, else natural continuation in ac."""
-    from membrane.actuator.equilibria import equilibria
-
     mem = system.membrane
-    stable = [e.stretch for e in equilibria(mem, waveform.dc) if e.stable]
-    if not stable:
-        raise ValueError(f"{owner}: no stable equilibrium at phi_dc={waveform.dc:.6g} (beyond "
-                         "the snap-through voltage?)")
-    z = np.tile(mem.rest_state(stable[0]), system.m * (system.degree + 1))
+    lam0 = rest_equilibrium(owner, mem, waveform.dc)
+    z = np.tile(mem.rest_state(lam0), system.m * (system.degree + 1))
     out = system.newton(z, system.voltage(waveform), omega)
     if out is not None:
         return out

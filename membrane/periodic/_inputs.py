@@ -125,3 +125,14 @@ def single_thread() -> Iterator[None]:
         return
     with ctl.limit(limits=1, user_api="blas"):
         yield
+
+
+def rest_equilibrium(owner: str, membrane: CircularMembrane, phi_dc: float) -> float:
+    """The smallest stable equilibrium stretch at the DC voltage."""
+    from membrane.actuator.equilibria import equilibria
+
+    stable = [e.stretch for e in equilibria(membrane, phi_dc) if e.stable]
+    if not stable:
+        raise ValueError(f"{owner}: no stable equilibrium at phi_dc={phi_dc:.6g} (beyond the "
+                         "snap-through voltage?)")
+    return stable[0]

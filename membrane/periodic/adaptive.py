@@ -35,6 +35,7 @@ import numpy as np
 from membrane.actuator.continuation import ContinuationFold, continuation
 from membrane.actuator.membrane import CircularMembrane
 from membrane.actuator.waveform import Waveform
+from membrane.periodic._inputs import rest_equilibrium
 from membrane.periodic.harmonic import (
     PARAMETERS,
     HarmonicSystem,
@@ -42,7 +43,7 @@ from membrane.periodic.harmonic import (
     resample,
     tail_error,
 )
-from membrane.periodic.orbit import FloquetMethod, floquet_multipliers, rest_equilibrium
+from membrane.periodic.orbit import FloquetMethod, floquet_multipliers
 
 __all__ = ["GROWTH", "LIMIT", "STALL_STEPS", "BranchStopWarning"]  # Trace, trace: internal
 

@@ -156,7 +156,7 @@ def backbone(membrane: CircularMembrane, phi: Any, amplitudes: Any = None) -> Ba
     True
     """
     from membrane.actuator.equilibria import equilibria
-    from membrane.periodic.orbit import rest_equilibrium
+    from membrane.periodic._inputs import rest_equilibrium
 
     owner = "backbone"
     membrane = inp.elastic_membrane_arg(owner, membrane)

@@ -30,10 +30,11 @@ from membrane.actuator.membrane import CircularMembrane
 from membrane.actuator.simulate import SimulationError, simulate
 from membrane.actuator.waveform import Waveform
 from membrane.periodic import _inputs as inp
+from membrane.periodic._inputs import rest_equilibrium
 from membrane.periodic.adaptive import _locate_pd, _pd_test
 from membrane.periodic.floquet import ATOL, RTOL
 from membrane.periodic.harmonic import harmonic_system
-from membrane.periodic.orbit import floquet_multipliers, rest_equilibrium
+from membrane.periodic.orbit import floquet_multipliers
 
 __all__ = ["BoundaryCheck", "StabilityBoundary", "ac_stability_boundary"]
 

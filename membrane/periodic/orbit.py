@@ -23,6 +23,7 @@ from membrane.actuator.membrane import CircularMembrane
 from membrane.actuator.waveform import Waveform
 from membrane.periodic import _inputs as inp
 from membrane.periodic._accuracy import STABILITY_TOL, PeriodicAccuracyWarning
+from membrane.periodic._inputs import rest_equilibrium
 from membrane.periodic.floquet import hill_multipliers, magnus_monodromy, monodromy
 from membrane.periodic.harmonic import (
     HarmonicSystem,
@@ -320,17 +321,6 @@ def _warn_error(orbit: PeriodicOrbit, tol: float) -> None:
             f"periodic orbit at omega={orbit.omega:.6g}: truncation error estimate "
             f"{orbit.error:.2e} > tol {tol:.1e}; increase harmonics (now {orbit.harmonics})",
             PeriodicAccuracyWarning, stacklevel=4)
-
-
-def rest_equilibrium(owner: str, membrane: CircularMembrane, phi_dc: float) -> float:
-    """The smallest stable equilibrium stretch at the DC voltage."""
-    from membrane.actuator.equilibria import equilibria
-
-    stable = [e.stretch for e in equilibria(membrane, phi_dc) if e.stable]
-    if not stable:
-        raise ValueError(f"{owner}: no stable equilibrium at phi_dc={phi_dc:.6g} (beyond the "
-                         "snap-through voltage?)")
-    return stable[0]
 
 
 def linear_guess(system: HarmonicSystem, waveform: Waveform, omega: float,

@@ -18,6 +18,7 @@ import numpy as np
 
 from membrane.actuator.continuation import continuation
 from membrane.actuator.membrane import CircularMembrane
+from membrane.periodic._inputs import rest_equilibrium
 from membrane.periodic.harmonic import resample
 from membrane.periodic.viscous import ViscousHarmonicSystem, viscous_system
 from membrane.periodic.viscous_floquet import multipliers
@@ -153,12 +154,7 @@ def solve_orbit(owner: str, membrane: CircularMembrane, waveform: Any, omega: fl
             raise ValueError(f"{owner}: Newton did not converge from the guess at "
                              f"omega={omega:.6g}")
     else:
-        from membrane.actuator.equilibria import equilibria
-
-        stable = [e.stretch for e in equilibria(membrane, waveform.dc) if e.stable]
-        if not stable:
-            raise ValueError(f"{owner}: no stable equilibrium at phi_dc={waveform.dc:.6g} "
-                             "(beyond the snap-through voltage?)")
-        z = from_rest(system, owner, omega, waveform.dc, waveform.ac, stable[0])
+        lam0 = rest_equilibrium(owner, membrane, waveform.dc)
+        z = from_rest(system, owner, omega, waveform.dc, waveform.ac, lam0)
     rho, defect = multipliers(system, z, q, floquet)
     return system, z, rho, defect
