@@ -124,3 +124,31 @@ def test_root_loci_have_axes_set_by_poles_and_zeros(models):
     assert max(map(abs, (*ax.get_xlim(), *ax.get_ylim()))) < 1.5 * size
     assert np.abs(rl.zeros).max() < 1.01 * np.abs(rl.poles).max()
     plt.close("all")
+
+
+@pytest.mark.parametrize("bad", [
+    "not a system",
+    control.tf([1.0], [1.0, 1.0]),
+    control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]], dt=0.1),  # discrete time
+])
+def test_transfer_function_rejects_what_is_not_a_continuous_statespace(bad):
+    with pytest.raises(TypeError, match="sys must be a continuous-time control.StateSpace"):
+        transfer_function(bad)
+
+
+def test_transfer_function_rejects_feedthrough():
+    with pytest.raises(ValueError, match="D = 0"):
+        transfer_function(control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.5]]))
+
+
+@pytest.mark.parametrize(("sys", "omega", "error", "match"), [
+    ("not a system", [1.0, 2.0], TypeError, "sys must be"),
+    (control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]), [1.0, np.nan], ValueError, "omega"),
+    (control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]), [-1.0, 2.0], ValueError, "omega"),
+    (control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]), [[1.0, 2.0]], ValueError, "omega"),
+])
+def test_bode_bad_input_names_the_parameter(sys, omega, error, match):
+    from gyrorotor.lti.response import bode
+
+    with pytest.raises(error, match=match):
+        bode(sys, omega)
