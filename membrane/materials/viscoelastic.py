@@ -399,6 +399,16 @@ class InstantaneousMaterial(Material):
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "strict", False)
+        if not isinstance(self.viscoelastic, ViscoelasticMaterial):
+            raise TypeError(f"InstantaneousMaterial: viscoelastic must be a "
+                            f"ViscoelasticMaterial, got {self.viscoelastic!r}")
+        v = self.viscoelastic
+        if not hasattr(self.inelastic, "__len__") or len(self.inelastic) != v.n_branches:
+            raise ValueError(f"InstantaneousMaterial: inelastic needs {v.n_branches} values "
+                             f"(one per branch), got {self.inelastic!r}")
+        xi = tuple(real("InstantaneousMaterial", "inelastic", x, positive=True)
+                   for x in self.inelastic)
+        object.__setattr__(self, "inelastic", xi)
         super().__post_init__()
 
     def energy(self, lam1: Any, lam2: Any) -> Any:

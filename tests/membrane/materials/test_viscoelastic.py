@@ -196,3 +196,16 @@ def test_creep_aware_optimal_move():
     assert res.terminal_error < 1e-4  # CVODES re-simulation with the inelastic states
     # the voltage that holds lam_t at T is above the long-term one: branches still loaded
     assert res.target_phi > m.equilibrium_voltage(vmem, 1.45)
+
+
+@pytest.mark.parametrize(("viscoelastic", "inelastic", "error", "match"), [
+    ("not a material", (1.0,), TypeError, "viscoelastic must be a ViscoelasticMaterial"),
+    (None, (1.0, 1.0), ValueError, "inelastic needs 1 values"),
+    (None, 1.0, ValueError, "inelastic needs 1 values"),
+    (None, (0.0,), ValueError, "inelastic"),
+    (None, (float("nan"),), ValueError, "inelastic"),
+])
+def test_instantaneous_material_checks_its_own_input(viscoelastic, inelastic, error, match):
+    v = m.ViscoelasticMaterial(equilibrium=m.NeoHookean(), branches=[(m.NeoHookean(), 1.0, 2.0)])
+    with pytest.raises(error, match=match):
+        m.InstantaneousMaterial(v if viscoelastic is None else viscoelastic, inelastic)
