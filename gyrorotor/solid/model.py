@@ -198,7 +198,11 @@ class SolidModel:
         name : str
             Parameter name for error messages.
         """
-        return nondimensional(speed, "rate", scale=self.frequency_scale, name=name)
+        value = nondimensional(speed, "rate", scale=self.frequency_scale, name=name)
+        arr = np.asarray(value, dtype=float)
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"{name} must be finite, got {value!r}")
+        return value
 
     # ------------------------------------------------------- stationary modes
     def stationary_modes(self, count: int = 8) -> SolidModes:

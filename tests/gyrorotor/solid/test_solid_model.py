@@ -219,3 +219,19 @@ def test_bad_count(coarse):
         coarse.stationary_modes(0)
     with pytest.raises(TypeError):
         coarse.stationary_modes(2.5)
+
+
+@pytest.mark.parametrize(("call", "match"), [
+    (lambda m: m.critical_speeds(0), "count=0"),
+    (lambda m: m.critical_speeds(2, modes=0), "modes=0"),
+    (lambda m: m.campbell([0.0, np.nan], 4), "speeds must be finite"),
+    (lambda m: m.campbell([0.0, 1.0], 0), "branches=0"),
+    (lambda m: m.full_eigenvalues(np.inf, 4), "speed must be finite"),
+    (lambda m: m.full_eigenvalues(1.0, 0), "count=0"),
+    (lambda m: m.reduction_error([np.nan]), "speeds must be finite"),
+    (lambda m: m.reduction_error([1.0], count=0), "count=0"),
+    (lambda m: m.stationary_modes(0), "count=0"),
+])
+def test_analyses_reject_bad_input_by_name(coarse, call, match):
+    with pytest.raises(ValueError, match=match):
+        call(coarse)
