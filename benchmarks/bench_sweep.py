@@ -76,29 +76,45 @@ def pool_speedup() -> None:
           f"speed-up {t_serial / t_pool:.2f}x on {os.cpu_count()} cores; identical: {same}")
 
 
-def default_sweep_vs_bare_loop() -> None:
+def default_sweep_vs_bare_loop(repeat: int = 3) -> None:
+    """The README default sweep against the bare eigenvalue loop, interleaved, CPU time.
+
+    Each of ``repeat`` rounds times the bare loop, the sweep and the bare loop
+    again (``time.process_time``, so other processes on the shared machine
+    count less); the ratio is that of the best times.
+    """
     import warnings
 
     from gyrorotor.analysis.sweep import sweep
 
     model = galerkin(ASYMMETRIC, n=25)
     grid = np.arange(0.0, 60.0 + 1e-9, 0.5)
-    t0 = time.perf_counter()
-    for w in grid:
-        model.eigenvalues(float(w))
-    t_bare = time.perf_counter() - t0
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        t0 = time.perf_counter()
-        s = sweep(model, grid)
-        t_sweep = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    for w in grid:
-        model.eigenvalues(float(w))
-    t_bare = min(t_bare, time.perf_counter() - t0)
-    print("README default sweep: ASYMMETRIC, n = 25, 0..60 in 0.5 (121 speeds)")
-    print(f"  sweep {t_sweep:.1f} s, {s.solves} solves; bare eigenvalue loop {t_bare:.1f} s "
-          f"(121 solves); ratio {t_sweep / t_bare:.2f}x (before: 861 solves, about 5.5x)")
+
+    def bare() -> float:
+        t0 = time.process_time()
+        for w in grid:
+            model.eigenvalues(float(w))
+        return time.process_time() - t0
+
+    sweep(model, grid[:3], tol=None)  # warm the caches of the model
+    t_bare, t_sweep = [], []
+    for _ in range(repeat):
+        t_bare.append(bare())
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            t0 = time.process_time()
+            s = sweep(model, grid)
+            t_sweep.append(time.process_time() - t0)
+        t_bare.append(bare())
+    per_round = [min(t_bare[2 * k], t_bare[2 * k + 1]) for k in range(repeat)]
+    ratios = [b / a for a, b in zip(per_round, t_sweep, strict=True)]
+    print("README default sweep: ASYMMETRIC, n = 25, 0..60 in 0.5 (121 speeds), CPU time, "
+          f"best of {repeat} interleaved rounds (load {os.getloadavg()[0]:.1f})")
+    print(f"  sweep {min(t_sweep):.2f} s: {s.solves} full solves + {s.partial_solves} partial "
+          f"solves; bare eigenvalue loop {min(t_bare):.2f} s (121 solves)")
+    print(f"  ratio {min(t_sweep) / min(t_bare):.2f}x (rounds: "
+          f"{', '.join(f'{r:.2f}' for r in ratios)}; goal 3x; the last stop: 529 solves, 5.6x; "
+          "the issue: 861 solves, about 5.5x)")
     print(f"  error estimate {s.error_estimate:.2g}, {len(caught)} warnings, "
           f"{len(s.flutter)} flutter and {len(s.divergence)} divergence intervals, "
           f"{len(s.veering)} veerings")
@@ -107,9 +123,10 @@ def default_sweep_vs_bare_loop() -> None:
 def pathological() -> None:
     """Solve counts of the two pathological sweeps of issue 14, next to the counts before.
 
-    "before" at n = 25 is the issue's count (15,918) and, for kappa = 1e-3, the count of
-    the code on main before the crossing search (11,243; the issue's was 11,704).  At
-    n = 8 and 12 both were measured on main in the same session as this branch.
+    "before" is the count before issue 14's work (at n = 25 the issue's 15,918 and,
+    for kappa = 1e-3, 11,243 measured on main then); "last stop" the full solves of
+    the crossing search without partial solves (same session as the issue's second
+    stop).  Now the sweep reports full and partial solves separately.
     """
     import warnings
     from dataclasses import replace
@@ -120,24 +137,25 @@ def pathological() -> None:
     soft = replace(ASYMMETRIC, kappa=1e-3)
     kappa_grid = np.linspace(0.0, 40.0, 81)
     cases = [
-        ("0..1000 in 10, n = 8", ASYMMETRIC, wide, 8, 2388),
-        ("0..1000 in 10, n = 12", ASYMMETRIC, wide, 12, 4865),
-        ("kappa = 1e-3, 81 speeds, n = 8", soft, kappa_grid, 8, 812),
-        ("kappa = 1e-3, 81 speeds, n = 12", soft, kappa_grid, 12, 4475),
+        ("0..1000 in 10, n = 8", ASYMMETRIC, wide, 8, 2388, 1589),
+        ("0..1000 in 10, n = 12", ASYMMETRIC, wide, 12, 4865, 3039),
+        ("kappa = 1e-3, 81 speeds, n = 8", soft, kappa_grid, 8, 812, 902),
+        ("kappa = 1e-3, 81 speeds, n = 12", soft, kappa_grid, 12, 4475, 2167),
     ]
-    if "--full" in sys.argv:  # about 5-10 min each on a quiet machine
+    if "--full" in sys.argv:  # several minutes each on a quiet machine
         cases += [
-            ("0..1000 in 10, n = 25", ASYMMETRIC, wide, 25, 15918),
-            ("kappa = 1e-3, 81 speeds, n = 25", soft, kappa_grid, 25, 11243),
+            ("0..1000 in 10, n = 25", ASYMMETRIC, wide, 25, 15918, 8556),
+            ("kappa = 1e-3, 81 speeds, n = 25", soft, kappa_grid, 25, 11243, 6164),
         ]
-    for name, params, grid, n, before in cases:
+    for name, params, grid, n, before, last in cases:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             s = sweep(params, grid, n=n)
-            dt = time.perf_counter() - t0
-        print(f"pathological sweep {name}: {s.solves} solves (before {before}), {dt:.0f} s, "
-              f"{len(s.flutter)} flutter intervals, {len(caught)} convergence warnings")
+            dt = time.process_time() - t0
+        print(f"pathological sweep {name}: {s.solves} full + {s.partial_solves} partial solves "
+              f"(before {before}, last stop {last}), {dt:.0f} s CPU, {len(s.flutter)} flutter "
+              f"intervals, {len(caught)} convergence warnings")
 
 
 def ross_comparison() -> None:

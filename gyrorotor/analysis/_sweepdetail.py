@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from gyrorotor.analysis._local import cluster
 from gyrorotor.analysis._spectrum import eigenvalues, half
 from gyrorotor.analysis.modal import orbit_ratio
 from gyrorotor.analysis.regions import Region, Transition
@@ -116,7 +117,7 @@ def veering_regions(
     krein: np.ndarray,
     labels: tuple[str, ...],
     window: int = 8,
-) -> tuple[list[tuple[float, float, str, str]], int]:
+) -> tuple[list[tuple[float, float, str, str]], int, int]:
     """Closest approaches of stable same-signature branches that exchange orbit type.
 
     A grid local minimum of the gap between two branches that are adjacent
@@ -124,14 +125,16 @@ def veering_regions(
     signature, the gap doubles within ``window`` grid steps on both sides,
     and there the orbit indices are clear (``|index| > 0.5``) and opposite,
     with the signs exchanged between the two sides.  The minimum
-    is then refined by a bounded scalar search on the sorted spectrum.
-    Returns ``(speed, gap, lower label, upper label)`` and the solve count.
+    is then refined by a bounded scalar search on the squared gap, evaluated
+    by partial solves of the pair (:class:`_LocalGap`; the sorted full
+    spectrum where they fail).  Returns ``(speed, gap, lower label, upper
+    label)``, the number of full solves and that of partial ones.
     """
     S, B = lam.shape
     w = lam.imag
     stable = krein != 0
     out: list[tuple[float, float, str, str]] = []
-    solves = [0]
+    solves, partial = [0], [0]
     for k in range(1, S - 1):
         order = np.argsort(w[k])
         for lo, hi in zip(order[:-1], order[1:], strict=True):
@@ -155,19 +158,63 @@ def veering_regions(
             exchanged = ol[0] * ol[1] < 0 and orr[0] * ol[0] < 0 and orr[1] * ol[1] < 0
             if not (clear and exchanged):
                 continue
-            # tracked branches are the lowest, so this is the rank in the full spectrum
-            rank = int(np.sum(w[k] < w[k, lo]))
+            xs = (float(speeds[k - 1]), float(speeds[k]), float(speeds[k + 1]))
+            fs = (float(d[0]) ** 2, float(d[1]) ** 2, float(d[2]) ** 2)
+            mid = 0.5 * (w[k - 1 : k + 2, lo] + w[k - 1 : k + 2, hi])
+            local = _LocalGap(model, xs, mid)
+            try:
+                local.check(xs[1], float(d[1]))
+                x, f = _parabolic_minimum(local, xs, fs)
+            except _NotLocal:
+                # tracked branches are the lowest, so this is the rank in the full spectrum
+                rank = int(np.sum(w[k] < w[k, lo]))
 
-            def gap2(x: float, rank: int = rank) -> float:
-                solves[0] += 1
-                return _gap_at(model, x, rank) ** 2
+                def gap2(x: float, rank: int = rank) -> float:
+                    solves[0] += 1
+                    return _gap_at(model, x, rank) ** 2
 
-            x, f = _parabolic_minimum(
-                gap2, (float(speeds[k - 1]), float(speeds[k]), float(speeds[k + 1])),
-                (float(d[0]) ** 2, float(d[1]) ** 2, float(d[2]) ** 2),
-            )
+                x, f = _parabolic_minimum(gap2, xs, fs)
+            partial[0] += local.calls
             out.append((x, float(np.sqrt(f)), labels[lo], labels[hi]))
-    return out, solves[0]
+    return out, solves[0], partial[0]
+
+
+class _NotLocal(Exception):
+    """The partial solve did not find the veering pair: use the full spectrum."""
+
+
+class _LocalGap:
+    """Squared gap of a veering pair by partial solves (:mod:`gyrorotor.analysis._local`).
+
+    The shift is the pair's mean frequency, interpolated (quadratically) from
+    the three grid speeds ``xs``, where it is smooth.  The first call, at the
+    middle grid speed, must reproduce the grid's gap ``gap``: otherwise the
+    two eigenvalues nearest the shift are not the pair, and :class:`_NotLocal`
+    sends the search to the full spectrum.  Each call starts from the basis
+    of the previous one.
+    """
+
+    def __init__(self, model: Discretisation, xs: tuple[float, ...], mid: np.ndarray) -> None:
+        self.model, self.calls, self.basis = model, 0, None
+        self.fit = np.polyfit(np.asarray(xs) - xs[1], mid, 2)
+        self.x0 = xs[1]
+
+    def value(self, x: float) -> float:
+        self.calls += 1
+        shift = 1j * float(np.polyval(self.fit, x - self.x0))
+        c = cluster(self.model, x, shift, 2, start=self.basis)
+        if c is None or np.any(c.values.imag <= 0) or c.discriminant >= 0:
+            raise _NotLocal()
+        self.basis = c.basis
+        return -c.discriminant
+
+    def check(self, x: float, gap: float) -> None:
+        """Raise :class:`_NotLocal` unless the gap at ``x`` is the grid's ``gap``."""
+        if abs(np.sqrt(self.value(x)) - gap) > 1e-8 * (1.0 + gap):
+            raise _NotLocal()
+
+    def __call__(self, x: float) -> float:
+        return self.value(x)
 
 
 def unusual_cases(

@@ -7,6 +7,10 @@ swap order (they veer, so they cannot cross), is resolved by linking through
 the midpoint speed,
 recursively, to ``MAX_DEPTH`` halvings (fewer where a branch is unstable: at a
 coalescence the two eigenvectors become parallel and no step is small enough).
+A confident link whose only flaw is such a swap is settled without halving:
+partial solves of the pair find its smallest gap (:func:`_closest_gap2`); a
+positive one is a veering (the branches keep their frequency order), a
+closing one a true crossing (the assignment by eigenvectors stands).
 A branch that leaves a flutter region continues with the Krein signature it
 had before entering it, which makes the assignment through the coalescence
 independent of the grid.
@@ -20,6 +24,7 @@ from concurrent.futures import Executor
 import numpy as np
 
 from gyrorotor._blas import pin_worker_blas
+from gyrorotor.analysis._local import cluster
 from gyrorotor.analysis._spectrum import REAL_TOL, Spectrum, link, solve
 from gyrorotor.model.discretisation import Discretisation
 
@@ -56,18 +61,101 @@ def grid_spectra(
     return out
 
 
-def _veers_across(a: Spectrum, b: Spectrum, rows: np.ndarray, cols: np.ndarray) -> bool:
-    """True if two stable branches of equal Krein signature swap frequency order.
-
-    Such branches cannot cross (they veer), so the step must be refined until
-    the assignment follows the continuous loci.
-    """
+def _swaps(a: Spectrum, b: Spectrum, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+    """Pairs ``(i, j)``, ``i < j``, of stable equal-signature branches that swap order."""
     ka, kb = a.krein[rows], b.krein[cols]
     wa, wb = a.eigenvalues[rows].imag, b.eigenvalues[cols].imag
     ok = (ka != 0) & (ka == kb)
     same = ok[:, None] & ok[None, :] & (ka[:, None] == ka[None, :])
     swap = np.sign(wa[:, None] - wa[None, :]) * np.sign(wb[:, None] - wb[None, :]) < 0
-    return bool(np.any(same & swap))
+    return np.argwhere(np.triu(same & swap, 1))
+
+
+def _veers_across(a: Spectrum, b: Spectrum, rows: np.ndarray, cols: np.ndarray) -> bool:
+    """True if two stable branches of equal Krein signature swap frequency order.
+
+    Such branches generically cannot cross (they veer), so the assignment must
+    follow the continuous loci: see :func:`_unswap`, else the step is refined.
+    """
+    return _swaps(a, b, rows, cols).size > 0
+
+
+#: squared gap below which (times ``1 + omega^2``) two equal-signature branches cross
+CROSSING_GAP2 = 1e-9
+
+
+def _closest_gap2(
+    model: Discretisation, a: Spectrum, b: Spectrum, wa: np.ndarray, wb: np.ndarray,
+    counter: list[int],
+) -> float | None:
+    """Smallest squared gap of a swapping pair between ``a`` and ``b``, by partial solves.
+
+    ``wa`` and ``wb`` are the pair's frequencies at the two ends.  The squared
+    gap is quadratic in the speed through both a veering (``s^2 (W - W0)^2 +
+    g^2``) and a true crossing (``g = 0``), so successive parabolic
+    interpolation from the two ends converges in a few partial solves.  None
+    when the partial solves do not find a stable pair or the search leaves
+    the interval.
+    """
+    x0, x1 = a.speed, b.speed
+    ma, mb = 0.5 * float(wa.sum()), 0.5 * float(wb.sum())
+    basis = None
+    xs = [x0, x1]
+    fs = [float(np.ptp(wa)) ** 2, float(np.ptp(wb)) ** 2]
+    x = 0.5 * (x0 + x1)
+    for _ in range(_GAP_STEPS):
+        counter[1] += 1
+        t = (x - x0) / (x1 - x0)
+        c = cluster(model, x, 1j * (ma + t * (mb - ma)), 2, start=basis)
+        if c is None or np.any(c.values.imag <= 0) or c.discriminant >= 0:
+            return None
+        basis = c.basis
+        xs.append(x)
+        fs.append(-c.discriminant)
+        best = np.argsort(fs)[:3]
+        px, pf = np.asarray(xs)[best], np.asarray(fs)[best]
+        curve, slope, _ = np.polyfit(px - px[0], pf, 2)
+        if curve <= 0:
+            return None
+        nxt = px[0] - 0.5 * slope / curve
+        if not x0 < nxt < x1:
+            return None
+        if abs(nxt - x) <= 1e-6 * (x1 - x0):
+            break
+        x = nxt
+    return float(min(fs))
+
+
+_GAP_STEPS = 8
+
+
+class _Undecided(Exception):
+    """A partial solve did not find the pair."""
+
+
+def _unswap(
+    model: Discretisation, a: Spectrum, b: Spectrum, rows: np.ndarray, cols: np.ndarray,
+    counter: list[int],
+) -> np.ndarray | None:
+    """``cols`` with every veering pair put back in frequency order, or None if undecided.
+
+    A pair whose squared gap has a positive minimum (:func:`_closest_gap2`) veers:
+    its branches keep their frequency order.  One whose gap closes (below
+    ``CROSSING_GAP2``, as for the decoupled planes of a symmetric rotor) truly
+    crosses and keeps the assignment by eigenvectors.
+    """
+    out = cols.copy()
+    for i, j in _swaps(a, b, rows, cols):
+        wa = a.eigenvalues[rows[[i, j]]].imag
+        wb = b.eigenvalues[cols[[i, j]]].imag
+        g2 = _closest_gap2(model, a, b, wa, wb, counter)
+        if g2 is None:
+            return None
+        if g2 > CROSSING_GAP2 * (1.0 + float(np.mean(wa)) ** 2):
+            out[i], out[j] = cols[j], cols[i]
+    if _veers_across(a, b, rows, out) and not np.array_equal(out, cols):
+        return None
+    return out
 
 
 def _memory(spectrum: Spectrum, cols: np.ndarray, memory: np.ndarray) -> np.ndarray:
@@ -102,6 +190,10 @@ def _link_refined(
     expect = np.where(_fluttering(a, rows), memory, 0)
     cols, confident = link(model, a, b, rows, prev_lam, ratio, expect)
     veers = _veers_across(a, b, rows, cols)
+    if veers and confident:
+        fixed = _unswap(model, a, b, rows, cols, counter)
+        if fixed is not None:
+            cols, veers = fixed, False
     confident = confident and not veers
     # a veering swap involves stable branches only: refine it fully even if others diverge
     stable = a.status.stable and b.status.stable
@@ -116,18 +208,19 @@ def _link_refined(
 
 def track(
     model: Discretisation, spectra: list[Spectrum], count: int
-) -> tuple[np.ndarray, int]:
+) -> tuple[np.ndarray, int, int]:
     """Column indices ``(len(spectra), count)`` of the ``count`` lowest branches.
 
     The branches are those of lowest ``|lambda|`` at the first speed, ordered
-    there by frequency.  Also returns the number of extra eigen-solves.
+    there by frequency.  Also returns the numbers of extra full eigen-solves
+    and of partial solves.
     """
     first = spectra[0].eigenvalues
     rows = np.argsort(np.abs(first), kind="stable")[:count]
     rows = rows[np.lexsort((-first[rows].real, first[rows].imag))]
     out = np.empty((len(spectra), count), dtype=int)
     out[0] = rows
-    counter = [0]
+    counter = [0, 0]
     previous = None
     memory = _memory(spectra[0], rows, np.zeros(count, dtype=int))
     for k in range(1, len(spectra)):
@@ -135,4 +228,4 @@ def track(
             model, spectra[k - 1], spectra[k], rows, previous, memory, 0, counter
         )
         out[k] = rows
-    return out, counter[0]
+    return out, counter[0], counter[1]

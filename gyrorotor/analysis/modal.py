@@ -164,8 +164,9 @@ def shear_energy_ratio(model: Discretisation, q: np.ndarray) -> np.ndarray:
     arr = np.asarray(q)
     if arr.shape[:1] != (model.ndof,) or arr.ndim > 2:
         raise ValueError(f"q has shape {arr.shape}, expected ({model.ndof},) or ({model.ndof}, k)")
-    num = np.einsum("i...,ij,j...->...", arr.conj(), model.K_shear, arr).real
-    den = np.einsum("i...,ij,j...->...", arr.conj(), model.K, arr).real
+    # q^H A q per column as sum(conj(q) * (A @ q)): a matrix product, not an einsum loop
+    num = np.sum(arr.conj() * (model.K_shear @ arr), axis=0).real
+    den = np.sum(arr.conj() * (model.K @ arr), axis=0).real
     if np.any(den <= 0):
         raise ValueError("q has a zero column: its strain energy vanishes")
     return num / den

@@ -26,9 +26,18 @@ constant in W; this module finds its pieces from a grid of speeds:
   speed inside the bubble is found or the bracket of the crossing is narrower
   than ``BUBBLE_TOL``.  Every trial speed is classified by its own state and
   signature sequence, so the gap only chooses where to cut.
+- When the ends of a cell show a single event of one pair (the signature
+  sequences differ by exactly that pair, and its frequencies at the ends are
+  known), the coalescence or crossing is followed with *partial solves*: the
+  two eigenvalues nearest a shift at the pair's mean frequency, by
+  shift-invert subspace iteration on the ``n x n`` pencil
+  (:mod:`gyrorotor.analysis._pairs`, :mod:`gyrorotor.analysis._local`), at
+  about a tenth of a full solve each.  The trials are classified by the
+  pair's discriminant; a bubble found this way is confirmed by one full solve
+  inside it.  Anything else falls back to the full solves above.
 - The work is budgeted: a cell may use ``BUDGET + PER_EVENT`` times the
-  boundaries and crossings it has found so far, and the cells of one search
-  together the same (cells beyond it are not refined; a warning names them).
+  boundaries and crossings it has found so far (full and partial solves
+  alike), and the cells of one search together the same (cells beyond it are not refined; a warning names them).
   The solve count thus grows at most linearly with what is found.
 
 The functions here are pure and picklable, so cells can be refined in
@@ -40,11 +49,12 @@ from __future__ import annotations
 import warnings
 from collections.abc import Sequence
 from concurrent.futures import Executor
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from gyrorotor._blas import pin_worker_blas
+from gyrorotor.analysis._pairs import PairSearch, coalescing_pair
 from gyrorotor.analysis._spectrum import (
     REAL_TOL,
     Spectrum,
@@ -157,6 +167,9 @@ class Cell:
         Highest frequency whose signature is compared.
     hidden : bool
         Equal flutter states whose fluttering frequencies do not connect.
+    values : (ndarray, ndarray), optional
+        The branch representatives at the two ends; with them (and the
+        frequencies) a single coalescing pair is refined by partial solves.
 
     Examples
     --------
@@ -174,6 +187,7 @@ class Cell:
     suspect: bool  # Krein signature sequences differ between the (equal-state) ends
     fmax: float  # highest frequency whose signature is compared
     hidden: bool = False  # equal flutter states whose fluttering frequencies do not connect
+    values: tuple[np.ndarray, np.ndarray] | None = field(default=None, compare=False, repr=False)
 
 
 def _ordered(spectrum, fmax: float) -> tuple[tuple[int, ...], np.ndarray]:
@@ -284,7 +298,9 @@ class _Refiner:
     def __init__(self, model: Discretisation, fmax: float, cell: tuple[float, float]) -> None:
         self.model, self.fmax, self.cell = model, fmax, cell
         self.solves = 0
+        self.partial = 0  # partial solves (two eigenvalues near a shift), in the budget too
         self.events = 0  # boundaries and crossings found; each raises the budget by PER_EVENT
+        self._reps: dict[float, np.ndarray] = {}  # branch representatives where known
         self._freqs: dict[float, np.ndarray] = {}
         self._states: dict[float, Status] = {}
         self._seqs: dict[float, tuple[int, ...]] = {}
@@ -300,7 +316,12 @@ class _Refiner:
 
     def _count(self) -> None:
         self.solves += 1
-        if self.solves > BUDGET + PER_EVENT * self.events:
+        if self.solves + self.partial > BUDGET + PER_EVENT * self.events:
+            raise _Exhausted()
+
+    def _count_partial(self) -> None:
+        self.partial += 1
+        if self.solves + self.partial > BUDGET + PER_EVENT * self.events:
             raise _Exhausted()
 
     def found(self, speed: float, before: Status, after: Status, critical: bool) -> Transition:
@@ -322,6 +343,7 @@ class _Refiner:
             self._states.setdefault(x, spec.status)
             # spec.eigenvalues are the representatives lam[half(lam)]
             self._flutter.setdefault(x, flutter_frequencies(spec.eigenvalues))
+            self._reps.setdefault(x, spec.eigenvalues)
             self._seqs[x], self._freqs[x] = _ordered(spec, self.fmax)
         return self._seqs[x]
 
@@ -394,8 +416,13 @@ class _Refiner:
         ``[x, y]`` (states ``sx != sy``) is exact whatever the discriminant
         does; the discriminant only chooses where to cut.  Discarded parts wider
         than ``WIDE`` are searched for hidden bubbles like bisection halves; a
-        third state inside falls back to the general search.
+        third state inside falls back to the general search.  When the ends'
+        spectra show a single coalescing pair, :meth:`paired` locates it
+        with partial solves instead.
         """
+        bracket = self.paired(x, y, sx, sy)
+        if bracket is not None:
+            return [self.found(0.5 * (bracket[0] + bracket[1]), sx, sy, False)]
         lam = self._eigenvalues(y if sy.flutter > sx.flutter else x)
         rep = lam[half(lam)]
         tol = REAL_TOL * max(1.0, float(np.max(np.abs(lam))))
@@ -430,6 +457,34 @@ class _Refiner:
                 side = 1
         return out + [self.found(0.5 * (x + y), sx, sy, False)]
 
+    def paired(self, x: float, y: float, sx: Status, sy: Status) -> tuple[float, float] | None:
+        """The coalescence bracket by partial solves of one pair, or None (see ``_pairs``).
+
+        Applies between a stable end without flutter and an end with one
+        fluttering pair, both with known signature sequences, when the
+        sequences differ by exactly the coalescing pair.
+        """
+        z, u = (y, x) if sy.flutter > sx.flutter else (x, y)
+        su = sx if u == x else sy
+        reps = self._reps.get(z)
+        if reps is None or su.flutter != 0 or u not in self._freqs:
+            return None
+        if x not in self._seqs or y not in self._seqs:
+            return None
+        tol = REAL_TOL * max(1.0, float(np.max(np.abs(reps))))
+        flut = reps[(reps.real > tol) & (reps.imag > tol)]
+        if flut.size != 1:
+            return None
+        target = float(flut[0].imag)
+        pair = coalescing_pair(self._seqs[u], self._freqs[u], self._seqs[z], target)
+        if pair is None:
+            return None
+        mean, disc = pair
+        fz = 4.0 * float(flut[0].real) ** 2
+        search = PairSearch(self.model, (u, z), (mean, target), self._count_partial)
+        fx, fy = (disc, fz) if u == x else (fz, disc)
+        return search.coalescence(x, y, fx, fy, _width)
+
     def crossing(self, x: float, y: float, s: Status) -> list:
         """Equal end states ``s``, different signature sequences: where the branches pass.
 
@@ -443,6 +498,19 @@ class _Refiner:
         k = _swapped_pair(self.seq(x), self.seq(y))
         fx = self.gap(x, k) if k is not None else None
         fy = self.gap(y, k) if k is not None else None
+        if k is not None and k >= 0 and fx is not None and fy is not None and s.flutter == 0:
+            means = tuple(0.5 * float(self._freqs[v][k] + self._freqs[v][k + 1]) for v in (x, y))
+            search = PairSearch(self.model, (x, y), means, self._count_partial)
+            found = search.crossing(x, y, fx, fy, BUBBLE_TOL)
+            if found is not None and found[0] == "crossing":
+                self.events += 1  # a located crossing without coalescence
+                return []
+            if found is not None:
+                m = found[1]
+                self.seq(m)  # one full solve: the state and sequence inside the bubble
+                sm = self.state(m)
+                if sm == Status(s.divergence, s.flutter + 1):
+                    return self.bisect(x, m, s, sm) + self.bisect(m, y, sm, s)
         side, margin = 0, 0.45 * BUBBLE_TOL
         while y - x > BUBBLE_TOL:
             usable = fx is not None and fy is not None and fx * fy < 0
@@ -532,6 +600,8 @@ def refine_cell(
     r._seqs.update({cell.start: sequences[0], cell.end: sequences[1]})
     if frequencies is not None:
         r._freqs.update({cell.start: frequencies[0], cell.end: frequencies[1]})
+    if cell.values is not None:
+        r._reps.update({cell.start: cell.values[0], cell.end: cell.values[1]})
     out: list[Transition] = []
     try:
         # breakpoints: the critical speeds, with the states just either side
@@ -540,6 +610,7 @@ def refine_cell(
             lo, hi = c - DELTA, c + DELTA
             if lo <= points[-1][0] or hi >= cell.end:
                 continue  # too close to a neighbour: leave it to bisection
+            r.seq(lo), r.seq(hi)  # one solve each: state and signatures (piece needs both)
             s_lo, s_hi = r.state(lo), r.state(hi)
             if s_lo != s_hi:
                 out.append(r.found(float(c), s_lo, s_hi, True))
@@ -549,9 +620,21 @@ def refine_cell(
             out += r.piece(x, y, sx, sy)
     except _Exhausted:
         out.sort(key=lambda t: t.speed)
-        return out, r.solves, True, r.events
+        return _Counted((out, r.solves, True, r.events), r.partial)
     out.sort(key=lambda t: t.speed)
-    return out, r.solves, False, r.events
+    return _Counted((out, r.solves, False, r.events), r.partial)
+
+
+class _Counted(tuple):
+    """A result tuple that also carries the number of partial solves (``.partial``)."""
+
+    def __new__(cls, items: tuple, partial: int) -> _Counted:
+        out = super().__new__(cls, items)
+        out.partial = int(partial)
+        return out
+
+    def __reduce__(self):  # pickles through process pools with its count
+        return (_Counted, (tuple(self), self.partial))
 
 
 def pieces(
@@ -668,6 +751,8 @@ def find_transitions(
     -------
     transitions : list of Transition
     solves : int
+        Full eigen-solves; the result's ``.partial`` attribute counts the
+        partial solves (two eigenvalues near a shift).
 
     Examples
     --------
@@ -695,7 +780,9 @@ def find_transitions(
             fb = flutter_frequencies(spectra[k + 1].eigenvalues)
             hidden = not _connected(fa, fb, b - a)
         if sa != sb or inside or suspect or hidden:
-            tasks.append((Cell(a, b, sa, sb, inside, suspect, fmax, hidden), (qa, qb), (wa, wb)))
+            reps = (spectra[k].eigenvalues, spectra[k + 1].eigenvalues)
+            cell = Cell(a, b, sa, sb, inside, suspect, fmax, hidden, reps)
+            tasks.append((cell, (qa, qb), (wa, wb)))
     results = []
     if executor is None:  # stop as soon as the search-wide budget is used up
         for cell, seqs, freqs in tasks:
@@ -724,10 +811,11 @@ def find_transitions(
             ConvergenceWarning,
             stacklevel=4,
         )
-    return found, sum(r[1] for r in results)
+    partial = sum(getattr(r, "partial", 0) for r in results)
+    return _Counted((found, sum(r[1] for r in results)), partial)
 
 
 def _over_budget(results: list) -> bool:
     """Have the cells refined so far used more than ``BUDGET + PER_EVENT`` per event?"""
-    solves = sum(r[1] for r in results)
+    solves = sum(r[1] + getattr(r, "partial", 0) for r in results)
     return solves > BUDGET + PER_EVENT * sum(r[3] for r in results)

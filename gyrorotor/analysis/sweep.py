@@ -25,6 +25,12 @@ on a grid of spin speeds and returns a :class:`SpeedSweep`:
   plus flutter bubbles between grid points found from Krein signatures.
 - **Veering.**  Closest approaches of two stable branches of equal Krein
   signature whose orbit types exchange, refined to 1e-6 in speed.
+- **Cost.**  Besides the grid's full eigen-solves (with vectors), the
+  refinements mostly use *partial solves* of the two eigenvalues of one
+  branch pair nearest a shift (shift-invert subspace iteration on the
+  ``n x n`` pencil, about a tenth of a full solve at n = 25), with full
+  solves where those cannot decide; ``solves`` and ``partial_solves`` count
+  them.
 
 All quantities are nondimensional (Eq. 2.10); the plots convert to Hz and rpm
 when ``params.scales`` is set.
@@ -162,7 +168,12 @@ class SpeedSweep:
     method : str
         Discretisation method.
     solves : int
-        Number of eigenvalue solutions used (grid, tracking and refinement).
+        Number of full eigenvalue solutions used (grid, tracking and refinement).
+    partial_solves : int
+        Number of partial solves: the few eigenvalues nearest a shift, by
+        shift-invert subspace iteration on the ``n x n`` pencil (about a tenth
+        of a full solve each at n = 25); they refine the veering minima and the
+        coalescences.
     error_estimate : float or None
         Relative error estimate of the tracked eigenvalues (at the first, the
         middle and the last speed) and of the critical speeds in range
@@ -193,6 +204,7 @@ class SpeedSweep:
     unusual: tuple[Unusual, ...]
     method: str
     solves: int
+    partial_solves: int = 0
     error_estimate: float | None = None
     resolution: str = ""
 
@@ -470,7 +482,7 @@ def sweep(
         spectra = grid_spectra(model, grid, executor, bar)
     finally:
         bar.close()
-    cols, extra = track(model, spectra, count)
+    cols, extra, track_partial = track(model, spectra, count)
     S = grid.size
     lam = np.empty((S, count), dtype=complex)
     chi = np.empty((S, count))
@@ -488,7 +500,8 @@ def sweep(
     crit_error = float(crit.error_estimate)
     crit = crit.view(np.ndarray)
     crit = crit[(crit > grid[0]) & (crit < grid[-1])]
-    found, refine_solves = rg.find_transitions(model, grid, spectra, crit, count, executor)
+    transitions = rg.find_transitions(model, grid, spectra, crit, count, executor)
+    found, refine_solves = transitions
     first = spectra[0].status
     regions = rg.pieces(float(grid[0]), float(grid[-1]), first, found)
     labels = branch_labels(grid, lam, orbit, krein != 0)
@@ -496,7 +509,7 @@ def sweep(
     order = sorted(range(count), key=lambda j: (int(labels[j][:-1]), labels[j][-1] != "F"))
     lam, chi, orbit, krein = (a[:, order] for a in (lam, chi, orbit, krein))
     labels = tuple(labels[j] for j in order)
-    veer, veer_solves = veering_regions(model, grid, lam, orbit, krein, labels)
+    veer, veer_solves, veer_partial = veering_regions(model, grid, lam, orbit, krein, labels)
     estimate = None
     if tol is not None:
         estimate = max(eigen_error(model, _sample(grid), count), crit_error)
@@ -518,6 +531,7 @@ def sweep(
         unusual=tuple(Unusual(*u) for u in unusual_cases(regions, found)),
         method=model.method,
         solves=S + extra + refine_solves + veer_solves,
+        partial_solves=track_partial + transitions.partial + veer_partial,
         error_estimate=estimate,
         resolution=knob(model),
     )
