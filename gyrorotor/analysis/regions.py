@@ -37,7 +37,8 @@ constant in W; this module finds its pieces from a grid of speeds:
   inside it.  Anything else falls back to the full solves above.
 - The work is budgeted: a cell may use ``BUDGET + PER_EVENT`` times the
   boundaries and crossings it has found so far (full and partial solves
-  alike), and the cells of one search together the same (cells beyond it are not refined; a warning names them).
+  alike), and the cells of one search together the same (cells beyond it
+  are not refined; a warning names them).
   The solve count thus grows at most linearly with what is found.
 
 The functions here are pure and picklable, so cells can be refined in
