@@ -86,6 +86,16 @@ class Cluster:
         return np.sign(np.real(2 * w * mq - 1j * self.speed * gq)).astype(int)
 
 
+def _norms(model: Discretisation) -> tuple[float, float, float, float]:
+    """1-norms of ``M``, ``G``, ``K`` and ``C``, computed once per model."""
+    cached = model.__dict__.get("_pencil_norms")
+    if cached is None:
+        cached = tuple(float(np.abs(X).sum(axis=0).max()) for X in (model.M, model.G, model.K,
+                                                                       model.C))
+        model.__dict__["_pencil_norms"] = cached
+    return cached
+
+
 def _cmul(A: np.ndarray, X: np.ndarray) -> np.ndarray:
     """``A @ X`` for real ``A`` and complex ``X`` without a complex copy of ``A``."""
     Y = A @ np.hstack([X.real, X.imag])
@@ -171,15 +181,15 @@ def cluster(
                 V[:, : start.shape[1]] = start
         G = W * model.G
         stack = np.vstack([model.M, G, model.K - (W * W) * model.C])
-        # x1 = -P^-1 ((W G + s M) b1 + M b2), in real products
-        DM = np.hstack([G + shift.real * model.M, model.M])
-        sM = shift.imag * model.M
+        GM = np.hstack([G, model.M])  # x1 = -P^-1 (W G b1 + M (s b1 + b2))
+        norm_m, norm_g, norm_k, norm_c = _norms(model)
+        scale = np.array([norm_m, abs(W) * norm_g, norm_k + W * W * norm_c])
         weight = None
         previous = None
         for step in range(1, _MAXITER + 1):
             b1 = V[:n]
-            rhs = _cmul(DM, V) + 1j * _cmul(sM, b1)
-            x1 = -sla.lu_solve(lu, rhs, check_finite=False)
+            x1 = -sla.lu_solve(lu, _cmul(GM, np.vstack([b1, shift * b1 + V[n:]])),
+                               check_finite=False)
             V, _ = np.linalg.qr(np.vstack([x1, b1 + shift * x1]))
             U = V[:n]
             theta, Y = _ritz(stack, U)
@@ -188,7 +198,6 @@ def cluster(
             poly = np.poly(theta)
             if weight is None:
                 weight = (1.0 + np.max(np.abs(theta))) ** np.arange(k + 1)
-                scale = np.array([np.abs(X).sum(axis=0).max() for X in np.split(stack, 3)])
             q = U @ Y[:, order]
             settled = previous is not None and np.all(np.abs(poly - previous) <= _RTOL * weight)
             if settled or _backward_error(stack, scale, theta, q) <= _ETA:

@@ -31,6 +31,7 @@ __all__ = [
     "half",
     "eigenvalues",
     "krein",
+    "confident_except",
     "link",
     "solve",
     "status",
@@ -102,13 +103,22 @@ def solve(model: Discretisation, speed: float) -> Spectrum:
     lam, vec = model.eig(speed)
     idx = half(lam)
     q = vec[: model.ndof, idx]
-    norm = np.sqrt(np.real(np.sum(q.conj() * (model.M @ q), axis=0)))
-    q = q / norm
+    mq, gq = _products(model, q)
+    scale = 1.0 / np.sqrt(np.real(np.sum(q.conj() * mq, axis=0)))
     # fix the phase (largest component real positive) for reproducibility
     big = np.argmax(np.abs(q), axis=0)
     phase = q[big, np.arange(q.shape[1])]
-    q = q * (np.abs(phase) / phase)
-    return Spectrum(float(speed), lam[idx], q, status(lam), krein(model, speed, lam[idx], q))
+    scale = scale * (np.abs(phase) / phase)
+    q, mq, gq = q * scale, mq * scale, gq * scale
+    return Spectrum(float(speed), lam[idx], q, status(lam), _signs(speed, lam[idx], q, mq, gq))
+
+
+def _products(model: Discretisation, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``M q`` and ``G q`` for complex ``q`` by one real matrix product each."""
+    k = q.shape[1]
+    parts = np.hstack([q.real, q.imag])
+    mq, gq = model.M @ parts, model.G @ parts
+    return mq[:, :k] + 1j * mq[:, k:], gq[:, :k] + 1j * gq[:, k:]
 
 
 def _macs(model: Discretisation, qa: np.ndarray, qb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -127,7 +137,8 @@ def link(
     previous: np.ndarray | None = None,
     ratio: float = 1.0,
     expect: np.ndarray | None = None,
-) -> tuple[np.ndarray, bool]:
+    with_cost: bool = False,
+) -> tuple[np.ndarray, bool] | tuple[np.ndarray, bool, np.ndarray]:
     """Assign branches of ``b`` to the tracked branches ``rows`` of ``a``.
 
     Parameters
@@ -149,6 +160,8 @@ def link(
         the coalescence the eigenvectors carry no memory, but the branch of
         positive signature continues as the positive one (a collision of
         opposite signatures).  A mismatch costs 2.
+    with_cost : bool
+        Also return the cost matrix (for :func:`confident_except`).
 
     Returns
     -------
@@ -190,14 +203,30 @@ def link(
         kb = b.krein[None, :]
         cost = cost + 2.0 * ((expect[:, None] != 0) & (kb != 0) & (kb != expect[:, None]))
     r, cols = linear_sum_assignment(cost)
-    best = cost[r, cols]
-    others = cost.copy()
-    others[r, cols] = np.inf
-    runner = np.minimum(np.min(others, axis=1), np.min(others[:, cols], axis=0))
-    confident = bool(np.all(runner - best >= _MARGIN))
     out = np.empty(rows.size, dtype=int)
     out[r] = cols
-    return out, confident
+    confident = confident_except(cost, out, ())
+    return (out, confident, cost) if with_cost else (out, confident)
+
+
+def confident_except(cost: np.ndarray, cols: np.ndarray, skip) -> bool:
+    """Does every row not in ``skip`` beat its runner-up by ``_MARGIN``?
+
+    The runner-up of row ``i`` is the cheapest other column of the row, or
+    other row of its column ``cols[i]``; the rows in ``skip`` and their
+    columns (an assignment decided otherwise) take no part.
+    """
+    keep = np.setdiff1d(np.arange(cols.size), np.asarray(skip, dtype=int))
+    if keep.size == 0:
+        return True
+    taken = np.setdiff1d(np.arange(cost.shape[1]), cols[np.asarray(skip, dtype=int)])
+    sub = cost[np.ix_(keep, taken)]
+    pos = np.searchsorted(taken, cols[keep])
+    best = sub[np.arange(keep.size), pos]
+    others = sub.copy()
+    others[np.arange(keep.size), pos] = np.inf
+    runner = np.minimum(np.min(others, axis=1), np.min(others[:, pos], axis=0))
+    return bool(np.all(runner - best >= _MARGIN))
 
 
 def krein(model: Discretisation, speed: float, lam: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -208,11 +237,17 @@ def krein(model: Discretisation, speed: float, lam: np.ndarray, q: np.ndarray) -
     along its eigenvector.  All branches are +1 at ``W = 0``; branches of
     opposite signature can coalesce into flutter, equal ones only veer.
     """
+    return _signs(speed, lam, q, *_products(model, q))
+
+
+def _signs(
+    speed: float, lam: np.ndarray, q: np.ndarray, mq: np.ndarray, gq: np.ndarray
+) -> np.ndarray:
+    """:func:`krein` from the products ``mq = M q`` and ``gq = G q``."""
     tol = _tolerance(lam)
     w = lam.imag
-    mq = np.sum(q.conj() * (model.M @ q), axis=0)
-    gq = np.sum(q.conj() * (model.G @ q), axis=0)
-    form = np.real(2 * w * mq - 1j * speed * gq)
+    qc = q.conj()
+    form = np.real(2 * w * np.sum(qc * mq, axis=0) - 1j * speed * np.sum(qc * gq, axis=0))
     sign = np.sign(form).astype(int)
     stable = (np.abs(lam.real) <= tol) & (w > tol)
     return np.where(stable, sign, 0)

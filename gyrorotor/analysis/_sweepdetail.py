@@ -164,7 +164,7 @@ def veering_regions(
             local = _LocalGap(model, xs, mid)
             try:
                 local.check(xs[1], float(d[1]))
-                x, f = _parabolic_minimum(local, xs, fs)
+                x, f = local.minimum(xs, fs)
             except _NotLocal:
                 # tracked branches are the lowest, so this is the rank in the full spectrum
                 rank = int(np.sum(w[k] < w[k, lo]))
@@ -215,6 +215,36 @@ class _LocalGap:
 
     def __call__(self, x: float) -> float:
         return self.value(x)
+
+    def minimum(self, xs: tuple[float, ...], fs: tuple[float, ...]) -> tuple[float, float]:
+        """Vertex of the squared gap by successive parabolas through the three lowest points.
+
+        Near its minimum the squared gap of a veering pair is a parabola, so
+        the vertices converge in two or three solves; the search stops when
+        they agree to ``XTOL`` or a new one no longer lowers the gap beyond
+        its round-off.  Where a parabola opens downwards or its vertex
+        leaves the grid cells, the safeguarded :func:`_parabolic_minimum` runs
+        instead (on the same partial solves).
+        """
+        px, pf = list(xs), list(fs)
+        last = None
+        for _ in range(8):
+            best = np.argsort(pf)[:3]
+            x3, f3 = np.asarray(px)[best], np.asarray(pf)[best]
+            curve, slope, _ = np.polyfit(x3 - x3[0], f3, 2)
+            u = float(x3[0] - 0.5 * slope / curve) if curve > 0 else np.nan
+            if not xs[0] < u < xs[-1]:
+                return _parabolic_minimum(self, xs, fs)
+            if last is not None and abs(u - last) <= XTOL:
+                break
+            low = min(pf)
+            px.append(u)
+            pf.append(self.value(u))
+            if last is not None and pf[-1] >= low - 1e-12 * low:
+                break  # no gain beyond the round-off of the gap: the vertex is found
+            last = u
+        k = int(np.argmin(pf))
+        return float(px[k]), float(pf[k])
 
 
 def unusual_cases(

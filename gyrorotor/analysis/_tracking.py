@@ -25,7 +25,7 @@ import numpy as np
 
 from gyrorotor._blas import pin_worker_blas
 from gyrorotor.analysis._local import cluster
-from gyrorotor.analysis._spectrum import REAL_TOL, Spectrum, link, solve
+from gyrorotor.analysis._spectrum import REAL_TOL, Spectrum, confident_except, link, solve
 from gyrorotor.model.discretisation import Discretisation
 
 __all__ = ["MAX_DEPTH", "grid_spectra", "track"]
@@ -188,11 +188,14 @@ def _link_refined(
         prev_lam = previous[1]
         ratio = (b.speed - a.speed) / (a.speed - previous[0])
     expect = np.where(_fluttering(a, rows), memory, 0)
-    cols, confident = link(model, a, b, rows, prev_lam, ratio, expect)
-    veers = _veers_across(a, b, rows, cols)
-    if veers and confident:
+    cols, confident, cost = link(model, a, b, rows, prev_lam, ratio, expect, with_cost=True)
+    swaps = _swaps(a, b, rows, cols)
+    veers = swaps.size > 0
+    if veers:
         fixed = _unswap(model, a, b, rows, cols, counter)
         if fixed is not None:
+            # the swapping pairs are decided by their gaps; the rest must be unambiguous
+            confident = confident_except(cost, fixed, np.unique(swaps))
             cols, veers = fixed, False
     confident = confident and not veers
     # a veering swap involves stable branches only: refine it fully even if others diverge

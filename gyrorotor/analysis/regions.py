@@ -604,6 +604,10 @@ def refine_cell(
     if cell.values is not None:
         r._reps.update({cell.start: cell.values[0], cell.end: cell.values[1]})
     out: list[Transition] = []
+    if _lone_critical(cell, sequences):
+        # the ends differ by one branch through zero at the critical speed: nothing else
+        out.append(r.found(float(cell.critical[0]), cell.before, cell.after, True))
+        return _Counted((out, 0, False, r.events), 0)
     try:
         # breakpoints: the critical speeds, with the states just either side
         points = [(cell.start, cell.before)]
@@ -624,6 +628,24 @@ def refine_cell(
         return _Counted((out, r.solves, True, r.events), r.partial)
     out.sort(key=lambda t: t.speed)
     return _Counted((out, r.solves, False, r.events), r.partial)
+
+
+def _lone_critical(cell: Cell, sequences: tuple[tuple[int, ...], tuple[int, ...]]) -> bool:
+    """Is the cell's only event the divergence boundary at its one critical speed?
+
+    True when the end states differ by one diverging branch (same flutter), the
+    critical speed lies more than ``DELTA`` inside, and the signature sequence
+    of the stable end without its lowest branch (the one through zero
+    frequency) is that of the diverging end.
+    """
+    b, a = cell.before, cell.after
+    if len(cell.critical) != 1 or b.flutter != a.flutter or abs(b.divergence - a.divergence) != 1:
+        return False
+    c = cell.critical[0]
+    if not cell.start < c - DELTA < c + DELTA < cell.end:
+        return False
+    stable, diverging = sequences if b.divergence < a.divergence else sequences[::-1]
+    return len(stable) > 0 and stable[1:] == diverging
 
 
 class _Counted(tuple):
