@@ -4,16 +4,20 @@ The refinements of a sweep (a coalescence, a crossing, a veering minimum) ask
 about two branches at a time, yet a full eigen-solve of the ``2n x 2n`` state
 matrix costs about 25 (2n)^3 flops.  :func:`cluster` computes only the ``k``
 eigenvalues nearest a complex shift ``s``, by subspace iteration with
-``(A - s I)^-1`` and Rayleigh-Ritz.  The inverse needs one LU factorisation
-of the ``n x n`` quadratic pencil ``P(s) = s^2 M + s W G + K - W^2 C``: for
-``b = [b1; b2]``,
+``(A - s I)^-1``.  The inverse needs one LU factorisation of the ``n x n``
+quadratic pencil ``P(s) = s^2 M + s W G + K - W^2 C``: for ``b = [b1; b2]``,
 
     x1 = -P(s)^-1 (M b2 + (W G + s M) b1),   x2 = b1 + s x1,
 
-solves ``(A - s I) x = b``.  At n = 25 (100 unknowns) one call costs about
-1/20 of a full solve.  Eigenvalues at distance ``d_i`` from the shift
-converge like ``(d_i / d_{p+1})^j`` after ``j`` steps with ``p`` basis
-vectors, so the shift should sit among the wanted ones and the block carries
+solves ``(A - s I) x = b``.  The Ritz values come from the pencil projected
+onto the displacement part of the basis (projecting ``A``, whose ``M^-1 K``
+block is badly scaled, loses digits).  The iteration stops when the
+coefficients of ``prod (lambda - values)``, which stay well conditioned where
+two values coalesce, settle, or when the Ritz pairs' backward error in the
+pencil reaches round-off.  At n = 25 (100 unknowns) a call from a warm start
+costs about a tenth of a full solve.  Eigenvalues at distance ``d_i`` from the
+shift converge like ``(d_i / d_{p+1})^j`` after ``j`` steps with ``p`` basis
+vectors, so the shift should sit among the wanted ones; the block carries
 two guard vectors.  A call that does not converge returns None: the caller
 then falls back to the full solve.
 """
@@ -26,6 +30,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from gyrorotor._blas import blas_single_thread
+from gyrorotor.analysis._spectrum import krein
 from gyrorotor.model.discretisation import Discretisation
 
 __all__ = ["GUARD", "Cluster", "cluster"]
@@ -78,16 +83,16 @@ class Cluster:
         return float((c[1] * c[1] - 4.0 * c[2]).real)
 
     def krein(self, model: Discretisation) -> np.ndarray:
-        """Sign of ``q^H (2 omega M - j W G) q`` per value (see ``_spectrum.krein``)."""
-        q = self.vectors
-        w = self.values.imag
-        mq = np.sum(q.conj() * (model.M @ q), axis=0)
-        gq = np.sum(q.conj() * (model.G @ q), axis=0)
-        return np.sign(np.real(2 * w * mq - 1j * self.speed * gq)).astype(int)
+        """Krein signature of each value (``_spectrum.krein``; 0 where unstable)."""
+        return krein(model, self.speed, self.values, self.vectors)
 
 
 def _norms(model: Discretisation) -> tuple[float, float, float, float]:
-    """1-norms of ``M``, ``G``, ``K`` and ``C``, computed once per model."""
+    """1-norms of ``M``, ``G``, ``K`` and ``C``, computed once per model.
+
+    Kept in the model's ``__dict__`` (as its cached properties are), so they go
+    with the model, also into worker processes.
+    """
     cached = model.__dict__.get("_pencil_norms")
     if cached is None:
         cached = tuple(float(np.abs(X).sum(axis=0).max()) for X in (model.M, model.G, model.K,

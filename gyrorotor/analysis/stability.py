@@ -70,7 +70,10 @@ class StabilityRegions:
     unusual : tuple of Unusual
         Several branches diverging at once; direct divergence/flutter transitions.
     solves : int
-        Eigen-solves used.
+        Full eigen-solves used.
+    partial_solves : int
+        Partial solves of the refinement (two eigenvalues near a shift; see
+        :class:`gyrorotor.analysis.sweep.SpeedSweep`).
     error_estimate : float or None
         Relative error estimate of the eigenvalues (at the ends of the range)
         and of the critical speeds (:mod:`gyrorotor.model.accuracy`); None
@@ -91,6 +94,7 @@ class StabilityRegions:
     regions: tuple[rg.Region, ...]
     unusual: tuple[Unusual, ...]
     solves: int
+    partial_solves: int = 0
     error_estimate: float | None = None
     knob: str = ""
 
@@ -129,7 +133,8 @@ def _regions(
         warnings.simplefilter("always", ConvergenceWarning)
         crit = critical_speeds(model, max_speed=float(grid[-1]), tol=tol)
     crit = crit[(crit > grid[0]) & (crit < grid[-1])]
-    found, solves = rg.find_transitions(model, grid, spectra, crit, count, executor)
+    transitions = rg.find_transitions(model, grid, spectra, crit, count, executor)
+    found, solves = transitions
     regions = rg.pieces(float(grid[0]), float(grid[-1]), spectra[0].status, found)
     estimate = None
     if tol is not None:
@@ -143,6 +148,7 @@ def _regions(
         regions=regions,
         unusual=tuple(Unusual(*u) for u in unusual_cases(regions, found)),
         solves=grid.size + solves,
+        partial_solves=transitions.partial,
         error_estimate=estimate,
         knob=knob(model),
     )
