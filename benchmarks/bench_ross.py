@@ -76,25 +76,35 @@ def _child(spec: dict) -> None:
     rotor(4).run_campbell(speeds[:2], frequencies=spec["count"])  # JIT and caches
     t_first = time.perf_counter() - t0
 
+    extra = spec["count"] + 6  # ROSS's axial and torsional modes come too: dropped below
+
+    def bending(camp) -> np.ndarray:
+        """The lowest bending (whirling) frequencies per speed; whirl is NaN for the others."""
+        wd, whirl = np.asarray(camp.wd), np.asarray(camp.whirl_values, dtype=float)
+        out = np.full((wd.shape[0], spec["count"]), np.nan)
+        for i in range(wd.shape[0]):
+            w = np.sort(wd[i][np.isfinite(whirl[i])])[: spec["count"]]
+            out[i, : w.size] = w
+        return out
+
     def lowest(r, w) -> np.ndarray:
-        return np.sort(r.run_campbell(np.atleast_1d(w), frequencies=spec["count"] + 2).wd[0])[
-            : spec["count"]]
+        return bending(r.run_campbell(np.atleast_1d(w), frequencies=extra))[0]
 
     probe = [0.0, float(speeds[-1])]
-    ref = {w: lowest(rotor(160), w) for w in probe}
+    ref = {w: lowest(rotor(80), w) for w in probe}  # the reference resolution
     chosen = None
-    for elements in (10, 20, 30, 40, 60, 80, 120):
+    for elements in (10, 15, 20, 30, 40, 60):
         r = rotor(elements)
         err = max(float(np.max(np.abs(lowest(r, w) / ref[w] - 1.0))) for w in probe)
         if err <= spec["tol"]:
             chosen = elements
             break
-    chosen = chosen or 120
+    chosen = chosen or 60
     r = rotor(chosen)
     t0 = time.perf_counter()
-    camp = r.run_campbell(speeds, frequencies=spec["count"] + 2)
+    camp = r.run_campbell(speeds, frequencies=extra)
     t_campbell = time.perf_counter() - t0
-    wd = np.sort(np.asarray(camp.wd), axis=1)[:, : spec["count"]]
+    wd = bending(camp)
     print(json.dumps({"import": t_import, "first": t_first, "elements": chosen,
                       "error": err, "campbell": t_campbell, "wd": wd.tolist(),
                       "version": rs.__version__}))
