@@ -110,61 +110,76 @@ class PairSearch:
         """
         if not fx * fy < 0:
             return None
-        side = 0
-        while y - x > width(y):
-            m = y - fy * (y - x) / (fy - fx)
-            m = min(max(m, x + 0.5 * width(y)), y - 0.5 * width(y))
+
+        def probe(m: float) -> float | None:
             c = self.solve(m)
-            if c is None:
-                return None
-            fm = c.discriminant
-            if (fm > 0) == (fx > 0):
-                x, fx = m, fm
-                if side == -1:
-                    fy *= 0.5  # Illinois: the end kept twice is down-weighted
-                side = -1
-            else:
-                y, fy = m, fm
-                if side == 1:
-                    fx *= 0.5
-                side = 1
-        return x, y
+            return None if c is None else c.discriminant
+
+        return _illinois(x, y, fx, fy, lambda y: width(y), lambda y: 0.5 * width(y), probe)
 
     def crossing(
         self, x: float, y: float, gx: float, gy: float, tol: float
     ) -> tuple[str, float] | None:
         """Where the pair passes: ``("bubble", m)`` if it flutters there, else ``("crossing", m)``.
 
-        Returns None when a partial solve fails or finds another pair.
-
         ``gx``, ``gy`` are the signed gaps ``w(+) - w(-)`` at the ends (opposite
         signs).  Trial speeds stay ``0.45 tol`` inside the bracket, which
-        shrinks below ``tol``.
+        shrinks below ``tol``.  None when a partial solve fails or finds
+        another pair.
         """
         if not gx * gy < 0:
             return None
-        side, margin = 0, 0.45 * tol
-        while y - x > tol:
-            m = y - gy * (y - x) / (gy - gx)
-            m = min(max(m, x + margin), y - margin)
+        inside: list[float] = []
+
+        def probe(m: float) -> float | None:
             c = self.solve(m)
             if c is None:
                 return None
             if c.discriminant > 0:
-                return "bubble", m
+                inside.append(m)
+                return None
             krein = c.krein(self.model)
             if krein[0] == krein[1] or 0 in krein:
                 return None  # not the opposite-signature pair
             low = int(np.argmin(c.values.imag))
-            gm = float(krein[low] * (c.values[low].imag - c.values[1 - low].imag))
-            if (gm > 0) == (gx > 0):
-                x, gx = m, gm
-                if side == -1:
-                    gy *= 0.5
-                side = -1
-            else:
-                y, gy = m, gm
-                if side == 1:
-                    gx *= 0.5
-                side = 1
-        return "crossing", 0.5 * (x + y)
+            return float(krein[low] * (c.values[low].imag - c.values[1 - low].imag))
+
+        bracket = _illinois(x, y, gx, gy, lambda y: tol, lambda y: 0.45 * tol, probe)
+        if inside:
+            return "bubble", inside[0]
+        return None if bracket is None else ("crossing", 0.5 * (bracket[0] + bracket[1]))
+
+
+def _illinois(
+    x: float,
+    y: float,
+    fx: float,
+    fy: float,
+    width: Callable[[float], float],
+    margin: Callable[[float], float],
+    probe: Callable[[float], float | None],
+) -> tuple[float, float] | None:
+    """Illinois regula falsi: a bracket ``[x, y]`` of a sign change narrower than ``width(y)``.
+
+    ``probe(m)`` is the function's value at a trial speed (kept ``margin(y)``
+    inside the bracket), or None to stop the search (then None is returned).
+    The end kept twice in a row has its value halved (the Illinois rule).
+    """
+    side = 0
+    while y - x > width(y):
+        m = y - fy * (y - x) / (fy - fx)
+        m = min(max(m, x + margin(y)), y - margin(y))
+        fm = probe(m)
+        if fm is None:
+            return None
+        if (fm > 0) == (fx > 0):
+            x, fx = m, fm
+            if side == -1:
+                fy *= 0.5
+            side = -1
+        else:
+            y, fy = m, fm
+            if side == 1:
+                fx *= 0.5
+            side = 1
+    return x, y
