@@ -206,7 +206,9 @@ class _LocalGap:
         if c is None or np.any(c.values.imag <= 0) or c.discriminant >= 0:
             raise _NotLocal()
         self.basis = c.basis
-        return -c.discriminant
+        # from the values, not the discriminant: for a pair this far apart the
+        # latter cancels digits (it is (w1 + w2)^2 - 4 w1 w2)
+        return float(c.values[0].imag - c.values[1].imag) ** 2
 
     def check(self, x: float, gap: float) -> None:
         """Raise :class:`_NotLocal` unless the gap at ``x`` is the grid's ``gap``."""
@@ -217,34 +219,45 @@ class _LocalGap:
         return self.value(x)
 
     def minimum(self, xs: tuple[float, ...], fs: tuple[float, ...]) -> tuple[float, float]:
-        """Vertex of the squared gap by successive parabolas through the three lowest points.
+        """Vertex of the squared gap: the grid parabola, then two local three-point fits.
 
-        Near its minimum the squared gap of a veering pair is a parabola, so
-        the vertices converge in two or three solves; the search stops when
-        they agree to ``XTOL`` or a new one no longer lowers the gap beyond
-        its round-off.  Where a parabola opens downwards or its vertex
-        leaves the grid cells, the safeguarded :func:`_parabolic_minimum` runs
-        instead (on the same partial solves).
+        The squared gap of a veering pair is nearly a parabola around its
+        minimum.  A fit through ``u - h, u, u + h`` moves ``u`` to its vertex:
+        first with ``h = 1e-2`` (error about ``h^2`` times the relative cubic
+        term), then with ``h = 3e-4``, where that error is below 1e-7 and the
+        round-off of the gap (about 1e-11) moves the vertex by less than
+        ``1e-11 / (c h)`` for a curvature ``c``.  Narrow bracketing (as in
+        :func:`_parabolic_minimum`) would instead divide that round-off by
+        ever smaller steps.  Returns the vertex and the fitted minimum.
         """
-        px, pf = list(xs), list(fs)
-        last = None
-        for _ in range(8):
-            best = np.argsort(pf)[:3]
-            x3, f3 = np.asarray(px)[best], np.asarray(pf)[best]
-            curve, slope, _ = np.polyfit(x3 - x3[0], f3, 2)
-            u = float(x3[0] - 0.5 * slope / curve) if curve > 0 else np.nan
-            if not xs[0] < u < xs[-1]:
-                return _parabolic_minimum(self, xs, fs)
-            if last is not None and abs(u - last) <= XTOL:
-                break
-            low = min(pf)
-            px.append(u)
-            pf.append(self.value(u))
-            if last is not None and pf[-1] >= low - 1e-12 * low:
-                break  # no gain beyond the round-off of the gap: the vertex is found
-            last = u
-        k = int(np.argmin(pf))
-        return float(px[k]), float(pf[k])
+        (a, b, c), (fa, fb, fc) = xs, fs
+        u = b + _vertex_step(b - a, c - b, fa, fb, fc)
+        f_min = fb
+        for h in (1e-2, 3e-4):
+            for _ in range(4):
+                if not a < u - h < u + h < c:
+                    raise _NotLocal()
+                f0, f1, f2 = self.value(u - h), self.value(u), self.value(u + h)
+                den = f0 - 2.0 * f1 + f2
+                if den <= 0:
+                    raise _NotLocal()
+                step = 0.5 * h * (f0 - f2) / den
+                u, f_min = u + step, f1 - (f2 - f0) ** 2 / (8.0 * den)
+                if abs(step) <= h:
+                    break
+            else:
+                raise _NotLocal()
+        return float(u), float(f_min)
+
+
+def _vertex_step(left: float, right: float, fa: float, fb: float, fc: float) -> float:
+    """Offset from the middle point of the vertex of the parabola through three points.
+
+    The points are at ``-left``, 0 and ``right`` with values ``fa``, ``fb``, ``fc``;
+    0 when the parabola does not open upwards.
+    """
+    curve, slope, _ = np.polyfit([-left, 0.0, right], [fa, fb, fc], 2)
+    return float(-0.5 * slope / curve) if curve > 0 else 0.0
 
 
 def unusual_cases(
