@@ -142,6 +142,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ross-python", help="interpreter with ross importable")
     parser.add_argument("--child", help=argparse.SUPPRESS)
+    parser.add_argument("--cache", help="JSON file keeping ROSS's result (reused if present)")
     args = parser.parse_args()
     if args.child:
         _child(json.loads(args.child))
@@ -156,16 +157,27 @@ def main() -> None:
     spec = {"rho": RHO, "E": E, "G": G, "outer": OUTER, "inner": INNER, "length": LENGTH,
             "disk_d": DISK_D, "disk_l": DISK_L, "disk": _disk(),
             "speeds": (SPEEDS_RPM * np.pi / 30).tolist(), "count": COUNT, "tol": TOL}
-    proc = subprocess.run([args.ross_python, __file__, "--child", json.dumps(spec)],
-                          capture_output=True, text=True, check=False)
-    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("{")]
-    if proc.returncode != 0 or not lines:
-        print(f"ROSS comparison not run: the ROSS interpreter failed "
-              f"({proc.stderr.strip().splitlines()[-1] if proc.stderr.strip() else 'no output'})")
-        return
-    r = json.loads(lines[-1])
+    if args.cache and os.path.exists(args.cache):
+        with open(args.cache) as f:
+            r = json.load(f)
+    else:
+        proc = subprocess.run([args.ross_python, __file__, "--child", json.dumps(spec)],
+                              capture_output=True, text=True, check=False)
+        lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("{")]
+        if proc.returncode != 0 or not lines:
+            err = proc.stderr.strip().splitlines()[-1] if proc.stderr.strip() else "no output"
+            print(f"ROSS comparison not run: the ROSS interpreter failed ({err})")
+            return
+        r = json.loads(lines[-1])
+        if args.cache:
+            with open(args.cache, "w") as f:
+                json.dump(r, f)
     w_r = np.asarray(r["wd"])
-    diff = float(np.nanmax(np.abs(w_g / w_r - 1.0)))
+    rel = np.abs(w_g / w_r - 1.0)
+    diff = float(np.nanmax(rel))
+    k, j = np.unravel_index(int(np.nanargmax(rel)), rel.shape)
+    print(f"  largest difference at {SPEEDS_RPM[k]:.0f} rpm, mode {j + 1}: gyrorotor "
+          f"{w_g[k].round(1).tolist()} rad/s, ROSS {w_r[k].round(1).tolist()} rad/s")
     print(f"ROSS {r['version']}: {r['elements']} shaft elements meet {TOL:g} "
           f"(error {r['error']:.1e}); import {r['import']:.1f} s, first call {r['first']:.1f} s, "
           f"Campbell diagram {r['campbell']:.1f} s")

@@ -82,6 +82,7 @@ def _veers_across(a: Spectrum, b: Spectrum, rows: np.ndarray, cols: np.ndarray) 
 
 #: squared gap below which (times ``1 + omega^2``) two equal-signature branches cross
 CROSSING_GAP2 = 1e-9
+_GAP_STEPS = 8  # partial solves allowed for one smallest gap
 
 
 def _closest_gap2(
@@ -107,11 +108,14 @@ def _closest_gap2(
         counter[1] += 1
         t = (x - x0) / (x1 - x0)
         c = cluster(model, x, 1j * (ma + t * (mb - ma)), 2, start=basis)
-        if c is None or np.any(c.values.imag <= 0) or c.discriminant >= 0:
+        # a stable pair: both on the imaginary axis (the gap may close at a true crossing)
+        if c is None or np.any(c.values.imag <= 0) or np.any(
+            np.abs(c.values.real) > REAL_TOL * np.abs(c.values)
+        ):
             return None
         basis = c.basis
         xs.append(x)
-        fs.append(-c.discriminant)
+        fs.append(float(c.values[0].imag - c.values[1].imag) ** 2)
         best = np.argsort(fs)[:3]
         px, pf = np.asarray(xs)[best], np.asarray(fs)[best]
         curve, slope, _ = np.polyfit(px - px[0], pf, 2)
@@ -124,13 +128,6 @@ def _closest_gap2(
             break
         x = nxt
     return float(min(fs))
-
-
-_GAP_STEPS = 8
-
-
-class _Undecided(Exception):
-    """A partial solve did not find the pair."""
 
 
 def _unswap(
