@@ -104,10 +104,9 @@ def _child(spec: dict) -> None:
     t0 = time.perf_counter()
     camp = r.run_campbell(speeds, frequencies=extra)
     t_campbell = time.perf_counter() - t0
-    wd = bending(camp)
     print(json.dumps({"import": t_import, "first": t_first, "elements": chosen,
-                      "error": err, "campbell": t_campbell, "wd": wd.tolist(),
-                      "version": rs.__version__}))
+                      "error": err, "campbell": t_campbell, "wd": bending(camp).tolist(),
+                      "all": np.asarray(camp.wd).tolist(), "version": rs.__version__}))
 
 
 def _gyrorotor() -> tuple[float, np.ndarray, str]:
@@ -172,13 +171,18 @@ def main() -> None:
         if args.cache:
             with open(args.cache, "w") as f:
                 json.dump(r, f)
-    w_r = np.asarray(r["wd"])
-    rel = np.abs(w_g / w_r - 1.0)
+    # ROSS marks some bending modes at some speeds as non-whirling (NaN): compare each of
+    # this project's frequencies with the nearest of all ROSS frequencies at that speed
+    w_all = np.asarray(r["all"])
+    rel = np.min(np.abs(w_g[:, :, None] / w_all[:, None, :] - 1.0), axis=2)
     diff = float(np.nanmax(rel))
     k, j = np.unravel_index(int(np.nanargmax(rel)), rel.shape)
     print(f"  largest difference at {SPEEDS_RPM[k]:.0f} rpm, mode {j + 1}: gyrorotor "
-          f"{w_g[k].round(1).tolist()} rad/s, ROSS {w_r[k].round(1).tolist()} rad/s")
-    print(f"ROSS {r['version']}: {r['elements']} shaft elements meet {TOL:g} "
+          f"{w_g[k].round(1).tolist()} rad/s, ROSS {np.sort(w_all[k]).round(1).tolist()} rad/s")
+    rest = np.asarray(r["wd"])[0].round(1).tolist()
+    print(f"  at rest: gyrorotor {w_g[0].round(1).tolist()}, ROSS {rest} rad/s")
+    met = "meet" if r["error"] <= TOL else "do not yet meet"
+    print(f"ROSS {r['version']}: {r['elements']} shaft elements {met} {TOL:g} against 80 "
           f"(error {r['error']:.1e}); import {r['import']:.1f} s, first call {r['first']:.1f} s, "
           f"Campbell diagram {r['campbell']:.1f} s")
     print(f"  ratio ROSS / gyrorotor: {r['campbell'] / t_g:.0f}x (Campbell diagrams alone); "
