@@ -215,9 +215,6 @@ class _LocalGap:
         if abs(np.sqrt(self.value(x)) - gap) > 1e-8 * (1.0 + gap):
             raise _NotLocal()
 
-    def __call__(self, x: float) -> float:
-        return self.value(x)
-
     def minimum(self, xs: tuple[float, ...], fs: tuple[float, ...]) -> tuple[float, float]:
         """Vertex of the squared gap: the grid parabola, then two local three-point fits.
 
