@@ -257,6 +257,10 @@ def relaxation_stress(material: ViscoelasticMaterial, time: Any, stretch: float)
     template = _template(material)
     physical = is_quantity(time)
     t = np.asarray(nondimensional(time, "time", 1.0, "time") if physical else time, dtype=float)
+    if t.ndim > 1 or not np.all(np.isfinite(t)) or np.any(t < 0):
+        raise ValueError(f"relaxation_stress: time must be a 1-D array of finite times >= 0 "
+                         f"after the step, got {time!r}")
+    t = np.atleast_1d(t)
     lam = real("relaxation_stress", "stretch", stretch, positive=True)
     tables = _reference_solutions(template, lam, t)
     taus = _times_in(template, physical)

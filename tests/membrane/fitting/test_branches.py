@@ -79,6 +79,17 @@ def test_bad_relaxation_input(args, error, match):
         m.fit_relaxation(*args)
 
 
+@pytest.mark.parametrize("time", [[0.0, -1.0], [0.0, np.nan], [[0.0, 1.0]], [np.inf]])
+def test_bad_relaxation_stress_time(time):
+    # before: a negative time interpolated at log(-1) = nan, silently
+    with pytest.raises(ValueError, match="finite times >= 0"):
+        m.relaxation_stress(TRUE, time, 1.8)
+
+
+def test_relaxation_stress_of_one_time():
+    assert m.relaxation_stress(TRUE, 0.0, 1.8).shape == (1,)
+
+
 def test_bad_creep_input():
     with pytest.raises(TypeError, match="CircularMembrane"):
         m.fit_creep(GUESS, T, T, 0.1)
