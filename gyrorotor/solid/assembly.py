@@ -9,7 +9,8 @@ state ``K u0 = f`` at the unit speed 1 rad/s; K_sigma at speed W is
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import time
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
@@ -90,6 +91,11 @@ class Matrices:
         selection of the free dofs, plus the rigid tie of the end face).
     rigid : Prism, Cylinder or None
         The rigid tip body, whose 6 coordinates ``(a, theta)`` come last.
+    timings : dict of str to float
+        Wall-clock seconds of the assembly phases (``"elements"``: element
+        integration and the sparse pattern, ``"tie"``: restriction to the
+        coordinates and the rigid tie, ``"factor"``, ``"static"``,
+        ``"K_sigma"``), for ``benchmarks/bench_solid.py``.
 
     Examples
     --------
@@ -115,6 +121,7 @@ class Matrices:
     node_mass: np.ndarray
     expand: sp.csr_matrix
     rigid: object = None
+    timings: dict = field(default_factory=dict, compare=False)
 
     @property
     def solver(self) -> str:
@@ -127,7 +134,7 @@ class Matrices:
         return self.M.shape[0]
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        """``K^-1 b`` with one step of iterative refinement (the tip block is stiff).
+        """``K^-1 b`` (refined once with a stiff elastic tip body, which makes K ill-conditioned).
 
         Parameters
         ----------
@@ -167,88 +174,85 @@ def element(kind: ElementKind):
     raise ValueError(f"element={kind!r} is unknown; valid: 'hex27', 'hex20'")
 
 
-def _scalar_terms(b, mat, u0_nodal):
-    """Element matrices of one region from the scalar basis ``b``, vectorised over elements.
-
-    Returns ``(mass, grads, stress_stiffness, load)``: ``rho int phi_a phi_b``,
-    ``int d_c phi_a d_d phi_b`` (shape (nel, 27, 27, 3, 3)), ``int sigma0_kl
-    d_k phi_a d_l phi_b`` (None without ``u0_nodal``) and ``int rho x_c phi_a``.
-    """
+def _shape_data(b):
+    """Values (nel, nb, nq), gradients (nel, nb, 3, nq) and weights (nel, nq) of ``b``."""
     nb = len(b.basis)
     val = np.stack([np.asarray(b.basis[a][0]) for a in range(nb)])  # (nb, nel, nq)
     grd = np.stack([b.basis[a][0].grad for a in range(nb)])  # (nb, 3, nel, nq)
-    dx = b.dx  # (nel, nq)
-    nel, nq = dx.shape
-    V = val.transpose(1, 0, 2)  # (nel, nb, nq)
-    mass = mat.density * np.einsum("eaq,ebq->eab", V * dx[:, None], V)
-    X = grd.transpose(2, 0, 1, 3).reshape(nel, 3 * nb, nq)  # rows (a, c)
-    grads = np.einsum("eiq,ejq->eij", X * dx[:, None], X).reshape(nel, nb, 3, nb, 3)
-    grads = grads.transpose(0, 1, 3, 2, 4)  # (nel, a, b, c, d)
-    x = np.asarray(b.global_coordinates())  # (3, nel, nq)
-    load = mat.density * np.einsum("ceq,eaq->eac", x[:2] * dx, V)
-    ks = None
-    if u0_nodal is not None:
-        u = u0_nodal[:, b.element_dofs]  # (3, nb, nel)
-        gu = np.einsum("cae,akeq->ckeq", u, grd)  # d u_c / d x_k
-        eps = 0.5 * (gu + gu.transpose(1, 0, 2, 3))
-        tr = eps[0, 0] + eps[1, 1] + eps[2, 2]
-        sigma = 2 * mat.mu * eps + mat.lam * tr * np.eye(3)[:, :, None, None]
-        Y = np.einsum("kleq,eakq->ealq", sigma * dx, X.reshape(nel, nb, 3, nq))
-        ks = np.einsum("ealq,eblq->eab", Y, X.reshape(nel, nb, 3, nq))
-    return mass, grads, ks, load
+    return val.transpose(1, 0, 2), grd.transpose(2, 0, 1, 3), b.dx
 
 
-def _scatter(edofs: np.ndarray, data: np.ndarray, n: int) -> sp.csr_matrix:
-    """Global scalar matrix from element matrices ``data`` (nel, nb, nb)."""
-    nb = edofs.shape[0]
-    rows = np.repeat(edofs.T, nb, axis=1).ravel()
-    cols = np.tile(edofs.T, (1, nb)).ravel()
-    return sp.coo_matrix((data.ravel(), (rows, cols)), shape=(n, n)).tocsr()
+def _scalar_terms(b, mat):
+    """Element matrices of one region from the scalar basis ``b``, vectorised over elements.
 
-
-
-
-def _blocks(grads: np.ndarray, mat: RegionMaterial) -> tuple[list, list]:
-    """Element data of the 3 x 3 component blocks of K and of K_shear.
-
-    ``K_cd = lambda g_cd + mu g_dc + delta_cd mu sum_k g_kk`` and, with
-    ``eps_p3 = (d3 u_p + dp u3) / 2``, ``K_shear = 4 mu sum_p eps_p3 eps_p3``.
+    Returns ``(mass, grads, load)``: ``rho int phi_a phi_b`` (nel, nb, nb),
+    ``int d_c phi_a d_d phi_b`` (shape (nel, nb, 3, nb, 3), axes (e, a, c, b,
+    d)) and ``int rho x_c phi_a`` (nel, nb, 2).  The contractions over the
+    quadrature points are batched matrix products (BLAS), not einsum loops.
     """
-    lam, mu = mat.lam, mat.mu
-    tr = grads[..., 0, 0] + grads[..., 1, 1] + grads[..., 2, 2]
-    K = [[lam * grads[..., c, d] + mu * grads[..., d, c] + (mu * tr if c == d else 0.0)
-          for d in range(3)] for c in range(3)]
-    S = [[None] * 3 for _ in range(3)]
-    for p in (0, 1):
-        S[p][p] = mu * grads[..., 2, 2]
-        S[p][2] = mu * grads[..., 2, p]
-        S[2][p] = mu * grads[..., p, 2]
-    S[2][2] = mu * (grads[..., 0, 0] + grads[..., 1, 1])
-    return K, S
+    V, G, dx = _shape_data(b)
+    nel, nb, _, nq = G.shape
+    mass = mat.density * np.matmul(V * dx[:, None], V.transpose(0, 2, 1))
+    X = G.reshape(nel, 3 * nb, nq)  # rows (a, c)
+    grads = np.matmul(X * dx[:, None], X.transpose(0, 2, 1)).reshape(nel, nb, 3, nb, 3)
+    x = np.asarray(b.global_coordinates())  # (3, nel, nq)
+    load = mat.density * np.matmul(V, (x[:2] * dx).transpose(1, 2, 0))
+    return mass, grads, load
 
 
-def _kron_blocks(blocks: list) -> sp.csr_matrix:
-    out = 0
-    for c in range(3):
-        for d in range(3):
-            if blocks[c][d] is None or isinstance(blocks[c][d], int):
-                continue
-            e_cd = sp.coo_matrix(([1.0], ([c], [d])), shape=(3, 3))
-            out = out + sp.kron(blocks[c][d], e_cd)
-    return out.tocsr()
+def _stress_terms(b, mat, u0_nodal):
+    """``int sigma0_kl d_k phi_a d_l phi_b`` (nel, nb, nb) of the static state ``u0_nodal``."""
+    _, G, dx = _shape_data(b)
+    nel, nb, _, nq = G.shape
+    u = u0_nodal[:, b.element_dofs]  # (3, nb, nel)
+    gu = np.einsum("cae,eakq->ckeq", u, G)  # d u_c / d x_k
+    eps = 0.5 * (gu + gu.transpose(1, 0, 2, 3))
+    tr = eps[0, 0] + eps[1, 1] + eps[2, 2]
+    sigma = (2 * mat.mu * eps + mat.lam * tr * np.eye(3)[:, :, None, None]) * dx
+    Y = np.einsum("kleq,eakq->ealq", sigma, G).reshape(nel, nb, 3 * nq)
+    return np.matmul(Y, G.reshape(nel, nb, 3 * nq).transpose(0, 2, 1))
+
+
+class _Pattern:
+    """Scalar CSR pattern of all elements and the position of every element entry in it.
+
+    Summing element matrices into it is one ``np.bincount`` per matrix (the
+    sort that a COO -> CSR conversion does for every matrix is done once).
+    """
+
+    def __init__(self, edofs: list[np.ndarray], n: int) -> None:
+        keys = [(e.T[:, :, None].astype(np.int64) * n + e.T[:, None, :]).ravel() for e in edofs]
+        uniq, inv = np.unique(np.concatenate(keys), return_inverse=True)
+        self.n, self.nnz = n, uniq.size
+        self.indices = (uniq % n).astype(np.int32)
+        self.indptr = np.concatenate([[0], np.cumsum(np.bincount(uniq // n, minlength=n))])
+        self.indptr = self.indptr.astype(np.int32)
+        bounds = np.cumsum([0] + [k.size for k in keys])
+        self.maps = [inv[bounds[r]:bounds[r + 1]] for r in range(len(keys))]
+
+    def sum(self, r: int, data: np.ndarray) -> np.ndarray:
+        """Assembled values (nnz,) of the element matrices ``data`` (nel, nb, nb) of region r."""
+        return np.bincount(self.maps[r], weights=np.ravel(data), minlength=self.nnz)
+
+    def scalar(self, values: np.ndarray) -> sp.csr_matrix:
+        """The scalar matrix with these values."""
+        return sp.csr_matrix((values, self.indices, self.indptr), shape=(self.n, self.n))
+
+    def vector(self, blocks: np.ndarray) -> sp.csr_matrix:
+        """The vector matrix (dof ``3 s + c``) of 3 x 3 blocks (nnz, 3, 3), zeros dropped."""
+        out = sp.bsr_matrix((blocks, self.indices, self.indptr),
+                            shape=(3 * self.n, 3 * self.n)).tocsr()
+        out.eliminate_zeros()
+        return out
 
 
 def _vectorised(skmesh, mesh, materials, kind, intorder):
-    """Global vector matrices (dof ``3 s + c``) by Kronecker products of scalar ones."""
+    """Global vector matrices (dof ``3 s + c``) from 3 x 3 blocks of scalar ones."""
     from skfem import Basis, ElementHex2, ElementHexS2
 
     scalar = ElementHex2() if kind == "hex27" else ElementHexS2()
     whole = Basis(skmesh, scalar, intorder=intorder)
     n = whole.N
-    Ms = 0
-    Kb = [[0] * 3 for _ in range(3)]
-    Sb = [[0] * 3 for _ in range(3)]
-    f = np.zeros((n, 3))
     bases = []
     for r, mat in enumerate(materials):
         cells = np.nonzero(mesh.region == r)[0]
@@ -256,32 +260,50 @@ def _vectorised(skmesh, mesh, materials, kind, intorder):
             continue
         if mat is None:
             raise ValueError("the mesh has a tip body but tip=None")
-        b = Basis(skmesh, scalar, intorder=intorder, elements=cells, dofs=whole.dofs)
+        b = whole if cells.size == mesh.region.size else Basis(
+            skmesh, scalar, intorder=intorder, elements=cells, dofs=whole.dofs)
         bases.append((b, mat))
-        mass, grads, _, load = _scalar_terms(b, mat, None)
-        edofs = b.element_dofs
-        Ms = Ms + _scatter(edofs, mass, n)
-        K, S = _blocks(grads, mat)
+    pattern = _Pattern([b.element_dofs for b, _ in bases], n)
+    Ms = np.zeros(pattern.nnz)
+    Kb = np.zeros((pattern.nnz, 3, 3))
+    Sb = np.zeros((pattern.nnz, 3, 3))
+    f = np.zeros((n, 3))
+    for r, (b, mat) in enumerate(bases):
+        mass, grads, load = _scalar_terms(b, mat)
+        Ms += pattern.sum(r, mass)
+        g = np.empty((pattern.nnz, 3, 3))  # int d_c phi_s d_d phi_t per pattern entry
         for c in range(3):
             for d in range(3):
-                Kb[c][d] = Kb[c][d] + _scatter(edofs, K[c][d], n)
-                if r == 0 and S[c][d] is not None:
-                    Sb[c][d] = Sb[c][d] + _scatter(edofs, S[c][d], n)
+                g[:, c, d] = pattern.sum(r, grads[:, :, c, :, d])
+        lam, mu = mat.lam, mat.mu
+        tr = g[:, 0, 0] + g[:, 1, 1] + g[:, 2, 2]
+        # K_cd = lambda g_cd + mu g_dc + delta_cd mu sum_k g_kk
+        Kb += lam * g + mu * g.transpose(0, 2, 1) + mu * tr[:, None, None] * np.eye(3)
+        if b is bases[0][0]:  # K_shear = 4 mu sum_p eps_p3 eps_p3, eps_p3 = (d3 u_p + dp u3)/2
+            for p in (0, 1):
+                Sb[:, p, p] += mu * g[:, 2, 2]
+                Sb[:, p, 2] += mu * g[:, 2, p]
+                Sb[:, 2, p] += mu * g[:, p, 2]
+            Sb[:, 2, 2] += mu * (g[:, 0, 0] + g[:, 1, 1])
         for c in (0, 1):
-            np.add.at(f[:, c], edofs.T.ravel(), load[..., c].ravel())
+            np.add.at(f[:, c], b.element_dofs.T.ravel(), load[..., c].ravel())
+    Ms = pattern.scalar(Ms)
     eye, plane = sp.identity(3), sp.diags([1.0, 1.0, 0.0])
-    terms = {"M": sp.kron(Ms, eye), "K": _kron_blocks(Kb), "G": 2.0 * sp.kron(Ms, _E3X),
-             "C": sp.kron(Ms, plane), "K_shear": _kron_blocks(Sb)}
+    terms = {"M": sp.kron(Ms, eye, format="csr"), "K": pattern.vector(Kb),
+             "G": 2.0 * sp.kron(Ms, _E3X, format="csr"),
+             "C": sp.kron(Ms, plane, format="csr"), "K_shear": pattern.vector(Sb)}
+    whole._pattern = pattern  # reused by the stress stiffness
     return whole, bases, terms, f.ravel()
 
 
-def _stress_stiffness(bases, u0_full: np.ndarray, n: int) -> sp.csr_matrix:
+def _stress_stiffness(bases, u0_full: np.ndarray, n: int, pattern=None) -> sp.csr_matrix:
     nodal = u0_full.reshape(-1, 3).T
-    S = 0
-    for b, mat in bases:
-        _, _, ks, _ = _scalar_terms(b, mat, nodal)
-        S = S + _scatter(b.element_dofs, ks, n)
-    return sp.kron(S, sp.identity(3)).tocsr()
+    if pattern is None:
+        pattern = _Pattern([b.element_dofs for b, _ in bases], n)
+    S = np.zeros(pattern.nnz)
+    for r, (b, mat) in enumerate(bases):
+        S += pattern.sum(r, _stress_terms(b, mat, nodal))
+    return sp.kron(pattern.scalar(S), sp.identity(3), format="csr")
 
 
 def _forms(skmesh, mesh, materials, kind, intorder):
@@ -431,6 +453,14 @@ def assemble(
         raise ValueError(f"kind={kind!r} is unknown; valid: 'hex27', 'hex20'")
     if rigid is not None and np.any(mesh.region != 0):
         raise ValueError("rigid tip body: the mesh must be the beam alone (no tip region)")
+    clock = [time.perf_counter()]
+    timings = {}
+
+    def lap(name):
+        now = time.perf_counter()
+        timings[name] = timings.get(name, 0.0) + now - clock[0]
+        clock[0] = now
+
     skmesh = mesh.to_skfem()
     materials = [beam, tip]
     if engine == "vectorised":
@@ -475,15 +505,19 @@ def assemble(
     def body_part(name):
         return None if body is None else getattr(body, name)
 
+    lap("elements")
     K = restrict(terms["K"])
     fred = ET @ f
     if body is not None:
         fred[-6:] += body.f
+    lap("tie")
     fac = factorize(K, solver, refine=tip is not None)  # a stiff elastic tip: ill-conditioned
+    lap("factor")
     u0 = fac.solve(fred)
     full = expand @ u0
+    lap("static")
     if engine == "vectorised":
-        Ks_full = _stress_stiffness(bases, full, scalar.N)
+        Ks_full = _stress_stiffness(bases, full, scalar.N, getattr(whole, "_pattern", None))
     else:
         Ks_full = geometric_stiffness_forms(mesh, materials, full, kind, intorder)
     Q = None
@@ -491,9 +525,11 @@ def assemble(
         Q = np.zeros((6, 6))
         reaction = terms["K"] @ full - f
         Q[3:, 3:] = rigid_stress_stiffness(pts, face, mesh.length, reaction, body)
-    return Matrices(
-        M=restrict(terms["M"], body_part("M")), K=K, G=restrict(terms["G"], body_part("G")),
-        C=restrict(terms["C"], body_part("C")), K_sigma=restrict(Ks_full, Q),
-        K_shear=restrict(terms["K_shear"]), f=fred, u0=u0, free=free, basis=scalar, lu=fac,
-        node_mass=terms["M"].diagonal()[::3].copy(), expand=expand, rigid=rigid,
-    )
+    lap("K_sigma")
+    out = dict(M=restrict(terms["M"], body_part("M")), G=restrict(terms["G"], body_part("G")),
+               C=restrict(terms["C"], body_part("C")), K_sigma=restrict(Ks_full, Q),
+               K_shear=restrict(terms["K_shear"]))
+    lap("tie")
+    return Matrices(K=K, f=fred, u0=u0, free=free, basis=scalar, lu=fac,
+                    node_mass=terms["M"].diagonal()[::3].copy(), expand=expand, rigid=rigid,
+                    timings=timings, **out)

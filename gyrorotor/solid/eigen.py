@@ -12,13 +12,14 @@ Ritz pairs are accepted when every wanted residual
 from __future__ import annotations
 
 import contextlib
+import warnings
 from collections.abc import Callable, Iterator
 
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
 
-__all__ = ["block_eigsh", "dense_single_thread", "m_orthonormal"]
+__all__ = ["ConvergenceWarning", "block_eigsh", "dense_single_thread", "m_orthonormal"]
 
 
 @contextlib.contextmanager
@@ -89,10 +90,21 @@ def m_orthonormal(X: np.ndarray, M: sp.spmatrix, basis: np.ndarray | None = None
     return X
 
 
+class ConvergenceWarning(UserWarning):
+    """:func:`block_eigsh` stopped before every wanted residual was below its tolerance."""
+
+
 def block_eigsh(K: sp.spmatrix, M: sp.spmatrix, solve: Callable[[np.ndarray], np.ndarray],
-                count: int, tol: float = 1e-7, block: int | None = None,
+                count: int, tol: float = 1e-9, block: int | None = None,
                 maxiter: int = 12) -> tuple[np.ndarray, np.ndarray, float]:
     """The ``count`` smallest eigenpairs of ``K x = lambda M x`` (K, M SPD).
+
+    Block shift-invert Krylov at the shift 0: the basis V grows by blocks
+    ``S V_j`` of the operator ``S = K^-1 M`` (self-adjoint in the M inner
+    product), each M-orthonormalised twice against V, and the Rayleigh-Ritz
+    step uses ``T = V^T M S V`` from the blocks already computed, so K is
+    applied only once, to the final Ritz vectors.  Each step is one call of
+    ``solve`` with ``block`` columns.
 
     Parameters
     ----------
@@ -103,9 +115,10 @@ def block_eigsh(K: sp.spmatrix, M: sp.spmatrix, solve: Callable[[np.ndarray], np
     count : int
         Eigenpairs wanted.
     tol : float
-        Largest relative residual ``|K x - lambda M x| / |K x|`` accepted.
+        Largest relative residual ``|S x - x / lambda|_M lambda`` of the
+        wanted Ritz pairs at which the iteration stops.
     block : int, optional
-        Columns added per step (default ``2 count``, at least ``count + 8``).
+        Columns per step (default ``count + max(4, count // 2)``).
     maxiter : int
         Largest number of block steps.
 
@@ -113,7 +126,8 @@ def block_eigsh(K: sp.spmatrix, M: sp.spmatrix, solve: Callable[[np.ndarray], np
     -------
     (ndarray, ndarray, float)
         Ascending eigenvalues, M-orthonormal vectors (n, count) and the largest
-        residual reached.
+        relative residual ``|K x - lambda M x| / |K x|`` of the result
+        (a :class:`ConvergenceWarning` if the Krylov residual missed ``tol``).
 
     Examples
     --------
@@ -124,27 +138,62 @@ def block_eigsh(K: sp.spmatrix, M: sp.spmatrix, solve: Callable[[np.ndarray], np
     >>> np.round(vals, 8).tolist(), bool(res < 1e-7)
     ([1.0, 2.0, 3.0, 4.0], True)
     """
-    with dense_single_thread():
-        return _block_eigsh(K, M, solve, count, tol, block, maxiter)
-
-
-def _block_eigsh(K, M, solve, count, tol, block, maxiter):
     n = K.shape[0]
-    p = min(block or count + max(8, count), n)
+    if isinstance(count, bool) or not isinstance(count, int | np.integer) or not 1 <= count < n:
+        raise ValueError(f"count={count!r} is invalid: must be an int in [1, {n - 1}]")
+    if not (isinstance(tol, float | int) and tol > 0):
+        raise ValueError(f"tol={tol!r} is invalid: must be > 0")
+    p = min(block or count + max(4, count // 2), n)
+    if p < count:
+        raise ValueError(f"block={block!r} is invalid: must be >= count = {count}")
+    with dense_single_thread():
+        x, krylov = _block_krylov(M, solve, count, tol, p, maxiter, n)
+        kx = K @ x
+        vals = np.einsum("ij,ij->j", x, kx)  # Rayleigh quotients (x is M-normalised)
+        order = np.argsort(vals)
+        vals, x, kx = vals[order], x[:, order], kx[:, order]
+        r = kx - (M @ x) * vals
+        true = float(np.max(np.linalg.norm(r, axis=0) / np.linalg.norm(kx, axis=0)))
+    if krylov > tol:
+        warnings.warn(f"block_eigsh: residual {krylov:.1e} > tol = {tol:.1e} after "
+                      f"{maxiter} steps", ConvergenceWarning, stacklevel=2)
+    return vals, x, true
+
+
+def _orthonormalise(X, MX_of, V, MV):
+    """M-orthonormal columns of X against the M-orthonormal V (MV = M V): two passes."""
+    for _ in range(2):
+        if V is not None:
+            X = X - V @ (MV.T @ X)
+    MX = MX_of(X)
+    for _ in range(2):  # Gram-eigh twice: the first pass leaves round-off of order cond(X)
+        g = X.T @ MX
+        ev, Q = np.linalg.eigh(0.5 * (g + g.T))
+        keep = ev > 1e-13 * max(ev.max(), 0.0)
+        Q = Q[:, keep] / np.sqrt(ev[keep])
+        X, MX = X @ Q, MX @ Q
+    return X, MX
+
+
+def _block_krylov(M, solve, count, tol, p, maxiter, n):
     rng = np.random.default_rng(12345)
-    last = m_orthonormal(solve(M @ rng.standard_normal((n, p))), M)
-    basis = last
+    V, MV = _orthonormalise(solve(M @ rng.standard_normal((n, p))), lambda X: M @ X, None, None)
+    W = np.empty((n, 0))
     res = np.inf
     for _ in range(maxiter):
-        KB = K @ basis
-        vals, vecs = sla.eigh(basis.T @ KB, basis.T @ (M @ basis))
-        x, kx = basis @ vecs[:, :count], KB @ vecs[:, :count]
-        r = kx - (M @ x) * vals[:count]
-        res = float(np.max(np.linalg.norm(r, axis=0) / np.linalg.norm(kx, axis=0)))
-        if res < tol or basis.shape[1] + p > n:
+        last = W.shape[1]
+        W = np.hstack([W, solve(MV[:, last:])])  # S V_j for the newest block V_j
+        m = W.shape[1]
+        T = MV[:, :m].T @ W
+        theta, Y = np.linalg.eigh(0.5 * (T + T.T))
+        theta, Y = theta[::-1][:count], Y[:, ::-1][:, :count]
+        x = V[:, :m] @ Y
+        r = W @ Y - x * theta
+        res = float(np.max(np.sqrt(np.einsum("ij,ij->j", r, M @ r)) / theta))
+        if res < tol or m + p > n:
             break
-        last = m_orthonormal(solve(M @ last), M, basis)
-        if last.shape[1] == 0:
+        new, Mnew = _orthonormalise(W[:, last:], lambda X: M @ X, V, MV)
+        if new.shape[1] == 0:
             break
-        basis = np.hstack([basis, last])
-    return vals[:count], x, res
+        V, MV = np.hstack([V, new]), np.hstack([MV, Mnew])
+    return x, res

@@ -54,7 +54,12 @@ from gyrorotor.solid.modes import SolidModes, classify
 from gyrorotor.solid.reduced import ReducedSolid, section_rows
 from gyrorotor.solid.solvers import SolverName, factorize
 
-__all__ = ["ReductionWarning", "SolidModel"]
+__all__ = ["MODE_TOL", "ReductionWarning", "SolidModel"]
+
+#: ARPACK tolerance of the stationary modes (relative residual of the shift-inverted
+#: problem): the frequencies carry about MODE_TOL^2, the shapes MODE_TOL.  At 1 mm 1e-6
+#: takes 26-33 solves, 1e-8 to 1e-12 take 40 (measured, symmetric system, 12 modes).
+MODE_TOL = 1e-6
 
 
 class ReductionWarning(UserWarning):
@@ -223,11 +228,12 @@ class SolidModel:
         have = self._cache.get("modes")
         if have is None or have[0].size < count:
             mats = self.matrices
-            # ARPACK shift-invert Lanczos with the factorisation of K; measured faster than
-            # the block Krylov of gyrorotor.solid.eigen at every size tried (bench_solid.py)
+            # ARPACK shift-invert Lanczos with the factorisation of K: faster than the block
+            # Krylov of gyrorotor.solid.eigen at every size tried (bench_solid.py); at least 12
+            # vectors, so that degenerate pairs (the symmetric system) are both found
             op = spla.LinearOperator(mats.K.shape, matvec=mats.solve, dtype=float)
             k = min(max(count, 12), mats.ndof - 2)
-            vals, vecs = spla.eigsh(mats.K, k=k, M=mats.M, sigma=0.0, OPinv=op, tol=1e-12)
+            vals, vecs = spla.eigsh(mats.K, k=k, M=mats.M, sigma=0.0, OPinv=op, tol=MODE_TOL)
             order = np.argsort(vals)
             have = (vals[order], vecs[:, order])
             self._cache["modes"] = have

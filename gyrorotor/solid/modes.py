@@ -58,15 +58,17 @@ def energy_shares(model: SolidModel, vector: np.ndarray) -> dict[str, float]:
     pts = np.asarray(model.matrices.basis.doflocs)
     w = model.matrices.node_mass
     z = np.round(pts[2] / model.mesh.length, 10)
-    e = dict.fromkeys(KINDS, 0.0)
-    for s in np.unique(z):
-        k = z == s
-        wk, x1, x2 = w[k], pts[0, k], pts[1, k]
-        W, J = wk.sum(), np.sum(wk * (x1 * x1 + x2 * x2))
-        e["bending-1"] += W * abs(np.sum(wk * u[0, k]) / W) ** 2
-        e["bending-2"] += W * abs(np.sum(wk * u[1, k]) / W) ** 2
-        e["axial"] += W * abs(np.sum(wk * u[2, k]) / W) ** 2
-        e["torsion"] += J * abs(np.sum(wk * (x1 * u[1, k] - x2 * u[0, k])) / J) ** 2
+    _, station = np.unique(z, return_inverse=True)  # the cross-section plane of each node
+
+    def per_station(v):  # sum over each station's nodes, complex values allowed
+        re = np.bincount(station, weights=np.real(v))
+        return re + 1j * np.bincount(station, weights=np.imag(v)) if np.iscomplexobj(v) else re
+
+    W, J = per_station(w), per_station(w * (pts[0] ** 2 + pts[1] ** 2))
+    e = {"bending-1": per_station(w * u[0]), "bending-2": per_station(w * u[1]),
+         "axial": per_station(w * u[2]),
+         "torsion": per_station(w * (pts[0] * u[1] - pts[1] * u[0]))}
+    e = {k: float(np.sum(np.abs(v) ** 2 / (J if k == "torsion" else W))) for k, v in e.items()}
     total = sum(e.values()) or 1.0
     return {k: v / total for k, v in e.items()}
 

@@ -22,16 +22,86 @@ from __future__ import annotations
 
 from typing import Literal
 
+import contextlib
+import os
+from collections.abc import Iterator
+
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["SMALL", "Factorisation", "SolverName", "available", "factorize"]
+__all__ = ["SMALL", "VBSR", "Factorisation", "SolverName", "available", "factorize", "mkl_threads"]
 
 SolverName = Literal["auto", "pardiso", "cholmod", "superlu"]
 #: Below this many unknowns ``"auto"`` uses SuperLU (faster there, see above).
 SMALL = 20000
 _ORDER = ("pardiso", "cholmod", "superlu")
+
+
+def _cores() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+@contextlib.contextmanager
+def mkl_threads(lib: object, threads: int | None) -> Iterator[None]:
+    """MKL's thread count for the calling thread only, inside the block.
+
+    ``MKL_Set_Num_Threads_Local`` overrides ``OMP_NUM_THREADS`` and
+    ``MKL_NUM_THREADS`` for MKL calls from this thread and leaves OpenBLAS
+    (numpy's dense algebra, kept at one thread by :mod:`gyrorotor._blas`)
+    alone.  Without that symbol (or with ``threads=None``) nothing changes.
+
+    Parameters
+    ----------
+    lib : ctypes.CDLL or None
+        The loaded ``mkl_rt`` library.
+    threads : int or None
+        Threads for MKL inside the block.
+
+    Examples
+    --------
+    >>> with mkl_threads(None, 2):
+    ...     pass
+    """
+    setter = getattr(lib, "MKL_Set_Num_Threads_Local", None) if threads else None
+    if setter is None:
+        yield
+        return
+    previous = setter(int(threads))
+    try:
+        yield
+    finally:
+        setter(previous)
+
+
+#: PARDISO's variable-block (VBSR) threshold, ``iparm(37) = -VBSR``: the nodal 3 x 3
+#: blocks of K make the reordering about 3 times faster (1 mm symmetric, 128k unknowns:
+#: 1.3 s instead of 3.3-5.5 s; the factor is the same, 97M nonzeros).
+VBSR = 90
+
+
+def _pardiso_vbsr(solver: object, mtype: int) -> bool:
+    """PARDISO's default parameters for ``mtype`` (``pardisoinit``) with VBSR storage."""
+    import ctypes
+
+    init = getattr(getattr(solver, "libmkl", None), "pardisoinit", None)
+    iparm, pt = getattr(solver, "iparm", None), getattr(solver, "pt", None)
+    if init is None or not isinstance(iparm, np.ndarray) or iparm.shape != (64,) or (
+            iparm.dtype != np.int32 or not isinstance(pt, np.ndarray)):
+        return False
+    init(pt.ctypes.data_as(ctypes.c_void_p), ctypes.byref(ctypes.c_int32(mtype)),
+         iparm.ctypes.data_as(ctypes.c_void_p))
+    iparm[36] = -VBSR
+    return True
+
+
+def _pardiso_direct(solver: object) -> bool:
+    """Has this pypardiso the factorised-solve internals (``set_phase``, ``_call_pardiso``)?"""
+    return callable(getattr(solver, "set_phase", None)) and callable(
+        getattr(solver, "_call_pardiso", None))
 
 
 def available() -> tuple[str, ...]:
@@ -57,7 +127,7 @@ def available() -> tuple[str, ...]:
 
 
 class Factorisation:
-    """A factorised SPD matrix ``A``: ``solve(b)`` is ``A^-1 b`` with one refinement step.
+    """A factorised SPD matrix ``A``: ``solve(b)`` is ``A^-1 b``, refined if asked.
 
     Parameters
     ----------
@@ -72,11 +142,21 @@ class Factorisation:
     refine : bool
         One step of iterative refinement per solve (for an ill-conditioned
         ``A``, e.g. with a stiff elastic tip body; it doubles the solve cost).
+    threads : int, optional
+        MKL threads inside PARDISO's factorisation and solves (default: the
+        cores this process may use; see :func:`mkl_threads`).
 
     Attributes
     ----------
     name : str
         The back end that factorised ``A``.
+    direct : bool
+        PARDISO only: solves call its solve phase directly (one call for a
+        block of right-hand sides) instead of ``pypardiso.solve``, which
+        compares the whole matrix with the factorised one on every call.
+    vbsr : bool
+        PARDISO only: its parameters are set with ``pardisoinit`` and the
+        matrix is stored in variable-size blocks (:data:`VBSR`).
 
     Examples
     --------
@@ -87,9 +167,12 @@ class Factorisation:
     """
 
     def __init__(self, A: sp.spmatrix, solver: SolverName = "auto", definite: bool = True,
-                 refine: bool = True) -> None:
+                 refine: bool = True, threads: int | None = None) -> None:
         if solver not in ("auto", *_ORDER):
             raise ValueError(f"solver={solver!r} is unknown; valid: 'auto', {_ORDER}")
+        if threads is not None and (isinstance(threads, bool) or not isinstance(threads, int)
+                                    or threads < 1):
+            raise ValueError(f"threads={threads!r} is invalid: must be an int >= 1 or None")
         have = available()
         if not definite:
             have = tuple(h for h in have if h != "cholmod")
@@ -100,15 +183,21 @@ class Factorisation:
                              f"indefinite matrix); available: {have}")
         self.name = solver
         self.refine = bool(refine)
+        self.threads = _cores() if threads is None else threads
+        self.direct = self.vbsr = False
         self.A = sp.csr_matrix(A)
         if solver == "pardiso":
             import pypardiso
 
             self._upper = sp.triu(self.A, format="csr")
             self._upper.sort_indices()
-            self._pardiso = pypardiso.PyPardisoSolver(mtype=2 if definite else -2)
-            self._pardiso.factorize(self._upper)
-            self._raw = lambda b: self._pardiso.solve(self._upper, b)
+            mtype = 2 if definite else -2
+            self._pardiso = pypardiso.PyPardisoSolver(mtype=mtype)
+            self.vbsr = _pardiso_vbsr(self._pardiso, mtype)
+            with mkl_threads(self._pardiso.libmkl, self.threads):
+                self._pardiso.factorize(self._upper)
+            self.direct = _pardiso_direct(self._pardiso)
+            self._raw = self._pardiso_solve
         elif solver == "cholmod":
             from sksparse.cholmod import cholesky
 
@@ -117,6 +206,15 @@ class Factorisation:
         else:
             lu = spla.splu(self.A.tocsc(), permc_spec="MMD_AT_PLUS_A")
             self._raw = lu.solve
+
+    def _pardiso_solve(self, b: np.ndarray) -> np.ndarray:
+        with mkl_threads(self._pardiso.libmkl, self.threads):
+            if not self.direct:
+                return self._pardiso.solve(self._upper, b)
+            # phase 33 (solve with the stored factor), all columns in one call; PARDISO
+            # reads b in column-major order
+            self._pardiso.set_phase(33)
+            return self._pardiso._call_pardiso(self._upper, np.asfortranarray(b))
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         """``A^-1 b`` (one or several right-hand sides as columns), refined if asked.
@@ -144,7 +242,7 @@ class Factorisation:
 
 
 def factorize(A: sp.spmatrix, solver: SolverName = "auto", definite: bool = True,
-              refine: bool = True) -> Factorisation:
+              refine: bool = True, threads: int | None = None) -> Factorisation:
     """Factorise the SPD matrix ``A`` with ``solver`` (see the module docstring).
 
     Parameters
@@ -158,6 +256,8 @@ def factorize(A: sp.spmatrix, solver: SolverName = "auto", definite: bool = True
         False for an indefinite symmetric ``A`` (see :class:`Factorisation`).
     refine : bool
         One step of iterative refinement per solve.
+    threads : int, optional
+        MKL threads inside PARDISO (default: every core of this process).
 
     Returns
     -------
@@ -169,4 +269,4 @@ def factorize(A: sp.spmatrix, solver: SolverName = "auto", definite: bool = True
     >>> fac.solve(np.array([2.0, 2.0])).tolist()
     [1.0, 0.5]
     """
-    return Factorisation(A, solver, definite, refine)
+    return Factorisation(A, solver, definite, refine, threads)
