@@ -234,9 +234,32 @@ class _Pattern:
         """Assembled values (nnz,) of the element matrices ``data`` (nel, nb, nb) of region r."""
         return np.bincount(self.maps[r], weights=np.ravel(data), minlength=self.nnz)
 
-    def scalar(self, values: np.ndarray) -> sp.csr_matrix:
-        """The scalar matrix with these values."""
-        return sp.csr_matrix((values, self.indices, self.indptr), shape=(self.n, self.n))
+    def kron(self, values: np.ndarray, B: np.ndarray) -> sp.csr_matrix:
+        """``kron(S, B)`` of the scalar matrix S with these values and a 3 x 3 ``B`` with at
+        most one nonzero per row (I, diag(1, 1, 0), [e3]x), built directly in CSR order."""
+        B = np.asarray(B, dtype=float)
+        lengths = np.diff(self.indptr)
+        row = np.repeat(np.arange(self.n), lengths)
+        rows_c = [np.flatnonzero(B[c]) for c in range(3)]
+        if any(r.size > 1 for r in rows_c):
+            raise ValueError("B must have at most one nonzero per row")
+        nz = np.array([r.size for r in rows_c])
+        # vector row 3 s + c holds row s of S once if row c of B has its nonzero
+        starts = self.indptr[:-1].astype(np.int64) * nz.sum()
+        indptr = np.zeros(3 * self.n + 1, dtype=np.int64)
+        indptr[1:] = np.cumsum((lengths[:, None] * nz[None, :]).ravel())
+        data = np.empty(int(indptr[-1]))
+        indices = np.empty(int(indptr[-1]), dtype=np.int32)
+        within = np.arange(self.nnz) - self.indptr[row]
+        before = 0
+        for c in range(3):
+            if not nz[c]:
+                continue
+            pos = starts[row] + before * lengths[row] + within
+            data[pos] = values * B[c, rows_c[c][0]]
+            indices[pos] = 3 * self.indices + rows_c[c][0]
+            before += 1
+        return sp.csr_matrix((data, indices, indptr), shape=(3 * self.n, 3 * self.n))
 
     def vector(self, blocks: np.ndarray) -> sp.csr_matrix:
         """The vector matrix (dof ``3 s + c``) of 3 x 3 blocks (nnz, 3, 3), zeros dropped."""
@@ -287,11 +310,9 @@ def _vectorised(skmesh, mesh, materials, kind, intorder):
             Sb[:, 2, 2] += mu * (g[:, 0, 0] + g[:, 1, 1])
         for c in (0, 1):
             np.add.at(f[:, c], b.element_dofs.T.ravel(), load[..., c].ravel())
-    Ms = pattern.scalar(Ms)
-    eye, plane = sp.identity(3), sp.diags([1.0, 1.0, 0.0])
-    terms = {"M": sp.kron(Ms, eye, format="csr"), "K": pattern.vector(Kb),
-             "G": 2.0 * sp.kron(Ms, _E3X, format="csr"),
-             "C": sp.kron(Ms, plane, format="csr"), "K_shear": pattern.vector(Sb)}
+    terms = {"M": pattern.kron(Ms, np.eye(3)), "K": pattern.vector(Kb),
+             "G": pattern.kron(Ms, 2.0 * _E3X), "C": pattern.kron(Ms, np.diag([1.0, 1.0, 0.0])),
+             "K_shear": pattern.vector(Sb)}
     whole._pattern = pattern  # reused by the stress stiffness
     return whole, bases, terms, f.ravel()
 
@@ -303,7 +324,7 @@ def _stress_stiffness(bases, u0_full: np.ndarray, n: int, pattern=None) -> sp.cs
     S = np.zeros(pattern.nnz)
     for r, (b, mat) in enumerate(bases):
         S += pattern.sum(r, _stress_terms(b, mat, nodal))
-    return sp.kron(pattern.scalar(S), sp.identity(3), format="csr")
+    return pattern.kron(S, np.eye(3))
 
 
 def _forms(skmesh, mesh, materials, kind, intorder):

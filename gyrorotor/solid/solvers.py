@@ -193,6 +193,11 @@ class Factorisation:
             self._upper.sort_indices()
             mtype = 2 if definite else -2
             self._pardiso = pypardiso.PyPardisoSolver(mtype=mtype)
+            # pypardiso searches sys.prefix for mkl_rt on every new solver (0.8 s here) unless
+            # its documented variable names the library: name the one it found
+            name = getattr(getattr(self._pardiso, "libmkl", None), "_name", None)
+            if isinstance(name, str) and os.path.isfile(name):
+                os.environ.setdefault("PYPARDISO_MKL_RT", name)
             self.vbsr = _pardiso_vbsr(self._pardiso, mtype)
             with mkl_threads(self._pardiso.libmkl, self.threads):
                 self._pardiso.factorize(self._upper)

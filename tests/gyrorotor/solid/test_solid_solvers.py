@@ -130,3 +130,26 @@ def test_vbsr_is_skipped_without_pardisoinit():
 
     assert not solvers._pardiso_vbsr(Bare(), 2)
     assert not Bare.iparm.any()
+
+
+@pytest.mark.parametrize("B", [np.eye(3), np.diag([1.0, 1.0, 0.0]),
+                               np.array([[0.0, -2.0, 0.0], [2.0, 0.0, 0.0], [0.0, 0.0, 0.0]])])
+def test_pattern_kron_equals_scipy_kron(B):
+    from gyrorotor.solid.assembly import _Pattern
+
+    rng = np.random.default_rng(0)
+    p = _Pattern([rng.integers(0, 50, size=(8, 30)), rng.integers(0, 50, size=(8, 5))], 50)
+    v = rng.standard_normal(p.nnz)
+    S = sp.csr_matrix((v, p.indices, p.indptr), shape=(50, 50))
+    A = p.kron(v, B)
+    A.check_format(full_check=True)
+    assert A.has_sorted_indices and abs(A - sp.kron(S, B)).max() == 0.0
+    assert A.nnz == sp.kron(S, B).count_nonzero()
+
+
+def test_pattern_kron_rejects_a_full_row():
+    from gyrorotor.solid.assembly import _Pattern
+
+    p = _Pattern([np.array([[0, 1], [1, 2]])], 3)
+    with pytest.raises(ValueError, match="one nonzero per row"):
+        p.kron(np.ones(p.nnz), np.ones((3, 3)))
