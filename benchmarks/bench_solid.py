@@ -1,21 +1,31 @@
 """Benchmark: 3-D rotating-frame solid model (issue 15), measured side by side in one run.
 
-Prints (i) assembly time of the vectorised engine against the scikit-fem forms on a
-small mesh, (ii) for the asymmetric Table 2.1 system at ``--element-size`` (default 3 mm;
-1e-3 is the dissertation's mesh): assembly with the rigid and the stiff-elastic tip, then
-per sparse solver (PARDISO, CHOLMOD, SuperLU, whichever are importable) the factorisation,
-the static solve, the 12 lowest modes by ARPACK shift-invert Lanczos (``eigsh`` with an
-OPinv from the factorisation) and by the block shift-invert Krylov of
-:mod:`gyrorotor.solid.eigen`, each solver in its own child process so that its peak memory
-is its own, (iii) the time per further speed of the reduced model against the Galerkin
-model (n = 25) with their ratio.  ``--skip`` leaves solvers out (SuperLU at 1 mm needs
-many GB).
+Prints, each line with ``os.getloadavg()`` (the machine is shared, timings are noisy):
+
+1. assembly of the vectorised engine against the scikit-fem forms on a small mesh;
+2. **at rest**, both Table 2.1 systems at ``--element-size`` (1e-3 is the dissertation's
+   mesh and the issue's goal: under 30 s each), one child process per system so that its
+   peak memory is its own: ``SolidModel.from_geometry(...)`` + ``stationary_modes(8)``
+   with the phase breakdown (mesh, element integration and sparse pattern, restriction and
+   rigid tie, factorisation, static solve, K_sigma, eigen-solve, mode kinds);
+3. **before / after** of each change, on the asymmetric system's K and M at the same
+   size, in one child process: element integration by einsum loops vs batched matmul,
+   COO -> CSR per 3 x 3 block plus Kronecker sums vs one sorted pattern, PARDISO with its
+   defaults vs pardisoinit + VBSR, 1 vs 2 MKL threads (factor and one solve),
+   ``pypardiso.solve`` vs the direct solve phase, refinement on vs off, 12 single solves
+   vs one block of 12, ``eigsh`` at tol 1e-12 (before) vs ``MODE_TOL``, and ARPACK vs the
+   block Krylov of :mod:`gyrorotor.solid.eigen`;
+4. the time per further speed of the reduced model (3 mm, or ``--element-size`` if
+   coarser) against the Galerkin model (n = 25), with their ratio;
+5. with ``--solvers``: per sparse solver (PARDISO, CHOLMOD, SuperLU, whichever are
+   importable; ``--skip`` leaves some out) the factorisation, static solve and 12 modes.
 """
 
 from __future__ import annotations
 
 import argparse
 import multiprocessing as mp
+import os
 import resource
 import time
 
@@ -30,8 +40,13 @@ from gyrorotor.solid.model import SolidModel
 from gyrorotor.solid.solvers import available
 
 AL = Material(68.9e9, 26e9, 2710.0)
-SECTION = RectangularTube(10e-3, 12.5e-3, 6e-3, 8.5e-3)
-BODY = Prism(10e-3, 15e-3, 20e-3, 2710.0)
+SYSTEMS = {
+    "asymmetric": (RectangularTube(10e-3, 12.5e-3, 6e-3, 8.5e-3),
+                   Prism(10e-3, 15e-3, 20e-3, 2710.0)),
+    "symmetric": (RectangularTube(10.4e-3, 10.4e-3, 6e-3, 6e-3),
+                  Prism(10e-3, 17.1e-3, 17.1e-3, 2710.0)),
+}
+SECTION, BODY = SYSTEMS["asymmetric"]
 
 
 def _time(fun, repeat=1):
@@ -47,11 +62,179 @@ def _peak_gb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024**2
 
 
-def _solver_run(name, h, queue):
-    """Child process: assemble (rigid tip), factorise with ``name``, static solve, eigen-solves."""
+def _load() -> str:
+    return "load " + "/".join(f"{x:.1f}" for x in os.getloadavg())
+
+
+def _child(target, *args):
+    queue = mp.get_context("spawn").Queue()
+    proc = mp.get_context("spawn").Process(target=target, args=(*args, queue))
+    proc.start()
+    out = queue.get()
+    proc.join()
+    return out
+
+
+def _at_rest(name, h, queue):
+    """Child: the at-rest cost of one system, phase by phase."""
+    from gyrorotor.solid.modes import classify
+
+    section, body = SYSTEMS[name]
+    load0 = _load()
+    t0 = time.perf_counter()
+    tb, m = _time(lambda: SolidModel.from_geometry(section, 0.08, AL, body, element_size=h,
+                                                   element="hex20"))
+    calls = [0]
+    solve = m.matrices.lu.solve
+
+    def counted(b):
+        calls[0] += 1
+        return solve(b)
+
+    m.matrices.lu.solve = counted
+    t = time.perf_counter()
+    modes = m.stationary_modes(8)
+    tmodes = time.perf_counter() - t
+    tk, _ = _time(lambda: [classify(m, modes.shapes[:, j]) for j in range(8)])
+    total = time.perf_counter() - t0
+    phases = dict(m.matrices.timings)
+    phases["mesh+other"] = tb - sum(m.matrices.timings.values())
+    phases["eigsh"] = tmodes - tk
+    phases["kinds"] = tk
+    queue.put((m.matrices.ndof, m.matrices.K.nnz, m.matrices.solver, phases, total, calls[0],
+               modes.frequencies_hz.tolist(), _peak_gb(), load0, _load()))
+
+
+def _old_element_matrices(b, mat):
+    """Before: einsum contractions, COO -> CSR per 3 x 3 block and Kronecker sums (K only)."""
+    import scipy.sparse as sp
+
+    from gyrorotor.solid.assembly import _shape_data
+
+    V, G, dx = _shape_data(b)
+    nel, nb, _, nq = G.shape
+    X = G.reshape(nel, 3 * nb, nq)
+    t = time.perf_counter()
+    grads = np.einsum("eiq,ejq->eij", X * dx[:, None], X).reshape(nel, nb, 3, nb, 3)
+    t_int = time.perf_counter() - t
+    t = time.perf_counter()
+    edofs, n = b.element_dofs, b.N
+    rows = np.repeat(edofs.T, nb, axis=1).ravel()
+    cols = np.tile(edofs.T, (1, nb)).ravel()
+    K = 0
+    for c in range(3):
+        for d in range(3):
+            data = mat.lam * grads[:, :, c, :, d] + mat.mu * grads[:, :, d, :, c]
+            if c == d:
+                data = data + mat.mu * sum(grads[:, :, k, :, k] for k in range(3))
+            S = sp.coo_matrix((data.ravel(), (rows, cols)), shape=(n, n)).tocsr()
+            K = K + sp.kron(S, sp.coo_matrix(([1.0], ([c], [d])), shape=(3, 3)))
+    K = K.tocsr()
+    return t_int, time.perf_counter() - t, K
+
+
+def _before_after(h, queue):
+    """Child: each change before / after on the asymmetric system's matrices."""
     import scipy.sparse.linalg as spla
 
+    from gyrorotor.solid import assembly, solvers
     from gyrorotor.solid.eigen import block_eigsh
+    from gyrorotor.solid.model import MODE_TOL
+
+    out = []
+    mesh = build_mesh(SECTION, 0.08, None, h)
+    beam = RegionMaterial(68.9e9, 0.325, 2710.0)
+    mats = assemble(mesh, beam, None, kind="hex20", rigid=BODY, solver="superlu"
+                    if "pardiso" not in available() else "pardiso")
+    K, M = mats.K, mats.M
+    # element integration and sparse assembly of K
+    from skfem import Basis, ElementHexS2
+
+    b = Basis(mesh.to_skfem(), ElementHexS2(), intorder=4)
+    t_int_old, t_csr_old, K_old = _old_element_matrices(b, beam)
+    t = time.perf_counter()
+    _, grads, _ = assembly._scalar_terms(b, beam)
+    t_int_new = time.perf_counter() - t
+    t = time.perf_counter()
+    whole, _, terms, _ = assembly._vectorised(mesh.to_skfem(), mesh, [beam, None], "hex20", 4)
+    t_all = time.perf_counter() - t
+    same = abs(terms["K"] - K_old).max() / abs(K_old).max()
+    out.append(f"element gradients (nel, 60, 60): einsum {t_int_old:.2f} s -> batched matmul "
+               f"{t_int_new:.2f} s; K by COO->CSR per block + kron {t_csr_old:.2f} s; all five "
+               f"matrices on one pattern {t_all:.2f} s (K differs by {same:.1e}); {_load()}")
+    if "pardiso" not in available():
+        queue.put(out)
+        return
+    rng = np.random.default_rng(0)
+    b1, b12 = rng.standard_normal(K.shape[0]), rng.standard_normal((K.shape[0], 12))
+
+    def factor(threads, vbsr):
+        keep = solvers._pardiso_vbsr
+        if not vbsr:
+            solvers._pardiso_vbsr = lambda s, m: False
+        try:
+            return _time(lambda: solvers.factorize(K, "pardiso", refine=False, threads=threads))
+        finally:
+            solvers._pardiso_vbsr = keep
+
+    t_def, fac_def = factor(2, False)
+    t_vb1, fac1 = factor(1, True)
+    t_vb2, fac = factor(2, True)
+    out.append(f"PARDISO factor: defaults (2 threads) {t_def:.2f} s, pardisoinit + VBSR: "
+               f"1 thread {t_vb1:.2f} s, 2 threads {t_vb2:.2f} s; {_load()}")
+    ts_def, _ = _time(lambda: fac_def.solve(b1), 3)
+    ts1, _ = _time(lambda: fac1.solve(b1), 3)
+    ts2, x = _time(lambda: fac.solve(b1), 3)
+    fac.direct = False
+    ts_pub, _ = _time(lambda: fac.solve(b1), 3)
+    fac.direct = True
+    fac.refine = True
+    ts_ref, xr = _time(lambda: fac.solve(b1), 3)
+    fac.refine = False
+    res = [float(np.linalg.norm(K @ y - b1) / np.linalg.norm(b1)) for y in (x, xr)]
+    out.append(f"one solve (best of 3): pypardiso.solve {ts_pub:.3f} s -> direct {ts2:.3f} s "
+               f"(2 threads; 1 thread {ts1:.3f} s; defaults, no VBSR {ts_def:.3f} s); refined "
+               f"{ts_ref:.3f} s; residual {res[0]:.1e} unrefined, {res[1]:.1e} refined; {_load()}")
+    fac_def = fac1 = None  # free their factors
+    t_single, _ = _time(lambda: [fac.solve(b12[:, j]) for j in range(12)])
+    t_block, _ = _time(lambda: fac.solve(b12))
+    out.append(f"12 right-hand sides: 12 single solves {t_single:.2f} s, one block {t_block:.2f} s;"
+               f" {_load()}")
+    calls = [0]
+
+    def counted(v):
+        calls[0] += 1
+        return fac.solve(v)
+
+    op = spla.LinearOperator(K.shape, matvec=counted, dtype=float)
+    ref = None
+    for tol in (1e-12, MODE_TOL):
+        calls[0] = 0
+        te, (vals, vecs) = _time(lambda tol=tol: spla.eigsh(K, k=12, M=M, sigma=0.0, OPinv=op,
+                                                              tol=tol))
+        vals = np.sort(vals)
+        ref = vals if ref is None else ref
+        kv = K @ vecs
+        w = np.einsum("ij,ij->j", vecs, kv)
+        res = np.linalg.norm(kv - (M @ vecs) * w, axis=0) / np.linalg.norm(kv, axis=0)
+        res = float(np.max(res))
+        out.append(f"12 modes, eigsh tol {tol:g}: {te:.2f} s, {calls[0]} solves, largest "
+                   f"residual {res:.1e}, eigenvalues vs tol 1e-12 {np.max(abs(vals / ref - 1)):.1e}"
+                   f"; {_load()}")
+    calls[0] = 0
+    tb, (bvals, _, bres) = _time(lambda: block_eigsh(K, M, counted, 12, tol=1e-6))
+    out.append(f"12 modes, block Krylov (block 18, tol 1e-6): {tb:.2f} s, {calls[0]} block solves, "
+               f"residual {bres:.1e}, eigenvalues vs eigsh {np.max(abs(bvals / ref - 1)):.1e}; "
+               f"{_load()}")
+    out.append(f"peak memory (this child) {_peak_gb():.2f} GB")
+    queue.put(out)
+
+
+def _solver_run(name, h, queue):
+    """Child: assemble (rigid tip), factorise with ``name``, static solve, 12 modes by eigsh."""
+    import scipy.sparse.linalg as spla
+
+    from gyrorotor.solid.model import MODE_TOL
     from gyrorotor.solid.solvers import factorize
 
     mesh = build_mesh(SECTION, 0.08, None, h)
@@ -60,59 +243,57 @@ def _solver_run(name, h, queue):
     tf, fac = _time(lambda: factorize(mats.K, name, refine=False))
     ts, _ = _time(lambda: fac.solve(mats.f))
     op = spla.LinearOperator(mats.K.shape, matvec=fac.solve, dtype=float)
-    te, vals = _time(lambda: spla.eigsh(mats.K, k=12, M=mats.M, sigma=0.0, OPinv=op, tol=1e-12,
+    te, vals = _time(lambda: spla.eigsh(mats.K, k=12, M=mats.M, sigma=0.0, OPinv=op, tol=MODE_TOL,
                                         return_eigenvectors=False))
-    tb, (bvals, _, _) = _time(lambda: block_eigsh(mats.K, mats.M, fac.solve, 12))
     f1 = float(np.sqrt(np.min(vals)) / (2 * np.pi))
-    queue.put((mats.ndof, tf, ts, te, tb, f1, float(np.sqrt(bvals[0]) / (2 * np.pi)), _peak_gb()))
+    queue.put((mats.ndof, tf, ts, te, f1, _peak_gb()))
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--element-size", type=float, default=3e-3)
+    parser.add_argument("--solvers", action="store_true", help="compare the sparse solvers")
     parser.add_argument("--skip", nargs="*", default=[], help="solvers to leave out")
     args = parser.parse_args()
+    h = args.element_size
     mesh = build_mesh(Rectangle(2e-3, 3e-3), 2e-3, Prism(1e-3, 4e-3, 4e-3, 2710.0), 1e-3)
     beam, tip = RegionMaterial(68.9e9, 0.325, 2710.0), RegionMaterial(68.9e12, 0.325, 2710.0)
-    print(f"small mesh ({mesh.cells.shape[1]} hexahedra), hex20:")
+    print(f"1. small mesh ({mesh.cells.shape[1]} hexahedra), hex20:")
     tv, _ = _time(lambda: assemble(mesh, beam, tip, kind="hex20"))
     tf, _ = _time(lambda: assemble(mesh, beam, tip, kind="hex20", engine="forms"))
-    print(f"  vectorised {tv:.2f} s, scikit-fem forms {tf:.2f} s, ratio {tf / tv:.0f}")
-    h = args.element_size
-    print(f"asymmetric system, element size {h * 1e3:g} mm, hex20, quadrature degree 4:")
-    models = {}
-    for kind in ("rigid", "elastic"):
-        t, m = _time(lambda kind=kind: SolidModel.from_geometry(
-            SECTION, 0.08, AL, BODY, element_size=h, element="hex20", tip=kind))
-        ts, modes = _time(lambda m=m: m.stationary_modes(8))
-        models[kind] = m
-        print(f"  tip={kind}: {m.matrices.ndof} dofs, assembly+static {t:.2f} s "
-              f"({m.matrices.solver}), 8 modes {ts:.2f} s, "
-              f"f1..f8 = {np.round(modes.frequencies_hz, 1).tolist()}")
-    print("  per solver (rigid tip; child process each; factor / static solve / 12 modes by "
-          "eigsh / by block Krylov / peak):")
-    ctx = mp.get_context("spawn")
-    for name in available():
-        if name in args.skip:
-            continue
-        queue = ctx.Queue()
-        proc = ctx.Process(target=_solver_run, args=(name, h, queue))
-        proc.start()
-        n, tf, ts, te, tb, f1, fb, peak = queue.get()
-        proc.join()
-        print(f"    {name:8s} {n} dofs: {tf:7.2f} s / {ts:6.3f} s / {te:7.2f} s / {tb:7.2f} s / "
-              f"{peak:.2f} GB (process), f1 = {f1:.2f} / {fb:.2f} Hz")
-    m = models["rigid"]
+    print(f"   vectorised {tv:.2f} s, scikit-fem forms {tf:.2f} s, ratio {tf / tv:.0f}")
+    print(f"2. at rest, element size {h * 1e3:g} mm, hex20, rigid tip: from_geometry + "
+          f"stationary_modes(8) (child process each):")
+    order = ("mesh+other", "elements", "tie", "factor", "static", "K_sigma", "eigsh", "kinds")
+    for name in SYSTEMS:
+        n, nnz, solver, ph, total, solves, f, peak, l0, l1 = _child(_at_rest, name, h)
+        print(f"   {name}: {n} dofs, nnz(K) {nnz}, {solver}: TOTAL {total:.1f} s "
+              f"(goal < 30 s), peak {peak:.2f} GB, {l0} -> {l1}")
+        print("     " + ", ".join(f"{k} {ph[k]:.2f}" for k in order) + f" s; {solves} solves")
+        print(f"     f1..f8 = {np.round(f, 1).tolist()} Hz")
+    print(f"3. before -> after, asymmetric system at {h * 1e3:g} mm (one child process):")
+    for line in _child(_before_after, h):
+        print("   " + line)
+    hs = max(h, 3e-3)
+    m = SolidModel.from_geometry(SECTION, 0.08, AL, BODY, element_size=hs, element="hex20")
     gal = discretise(m.params, n=25)
     speeds = np.linspace(0.5, 60.0, 40)
     tg, _ = _time(lambda: [gal.eigenvalues(float(W)) for W in speeds], repeat=3)
     tg /= speeds.size
+    print(f"4. per further speed, asymmetric, {hs * 1e3:g} mm, 40 speeds, best of 3:")
     for label, red in (("first-order corrections", m.reduced(30, second=0)),
                        ("default (second Krylov block)", m.reduced(30))):
         tr, _ = _time(lambda red=red: [red.eigenvalues(float(W)) for W in speeds], repeat=3)
         tr /= speeds.size
-        print(f"per speed: reduced 3-D, {label} ({red.ndof} coordinates) {tr * 1e3:.2f} ms, "
-              f"Galerkin ({gal.ndof} coordinates) {tg * 1e3:.2f} ms, ratio {tr / tg:.1f}")
+        print(f"   reduced 3-D, {label} ({red.ndof} coordinates) {tr * 1e3:.2f} ms, Galerkin "
+              f"({gal.ndof} coordinates) {tg * 1e3:.2f} ms, ratio {tr / tg:.1f}; {_load()}")
+    if args.solvers:
+        print("5. per solver (rigid tip, child process each): factor / static / 12 modes / peak")
+        for name in available():
+            if name not in args.skip:
+                n, tf, ts, te, f1, peak = _child(_solver_run, name, h)
+                print(f"   {name:8s} {n} dofs: {tf:7.2f} s / {ts:6.3f} s / {te:7.2f} s / "
+                      f"{peak:.2f} GB, f1 = {f1:.2f} Hz; {_load()}")
     print(f"peak memory (this process) {_peak_gb():.2f} GB")
 
 

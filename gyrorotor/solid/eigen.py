@@ -16,7 +16,6 @@ import warnings
 from collections.abc import Callable, Iterator
 
 import numpy as np
-import scipy.linalg as sla
 import scipy.sparse as sp
 
 __all__ = ["ConvergenceWarning", "block_eigsh", "dense_single_thread", "m_orthonormal"]

@@ -20,11 +20,10 @@ ill-conditioned).
 
 from __future__ import annotations
 
-from typing import Literal
-
 import contextlib
 import os
 from collections.abc import Iterator
+from typing import Literal
 
 import numpy as np
 import scipy.sparse as sp
