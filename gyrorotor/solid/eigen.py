@@ -1,12 +1,16 @@
 """Lowest modes of ``K x = lambda M x`` by block shift-invert Krylov with Rayleigh-Ritz.
 
 A sparse direct solve with many right-hand sides costs far less per column
-than one solve per column (at the 1 mm mesh PARDISO takes about 0.2 s per
-column in a block of 40 against 0.7-1.2 s for a single one), while ARPACK's
+than one solve per column (PARDISO's solve phase with a block of 12 columns,
+1 mm asymmetric system: see ``benchmarks/bench_solid.py``), while ARPACK's
 Lanczos (``eigsh``) asks for one column at a time.  Here the subspace grows by
-blocks ``K^-1 M X``, M-orthonormalised twice against the basis, and the
-Ritz pairs are accepted when every wanted residual
-``|K x - lambda M x| / |K x|`` is below ``tol``.
+blocks ``K^-1 M V_j``, M-orthonormalised twice against the basis, the
+Rayleigh-Ritz step reuses those blocks (no product with K until the end), and
+the iteration stops when every wanted Krylov residual is below ``tol``.  A
+block Krylov space of degree d needs about as many steps as a single-vector
+one of the same degree, so it needs more columns in all than ARPACK (1 mm,
+symmetric system, 8 modes: 5-6 blocks of 10-12 against 26-33 single solves)
+and it stays the slower choice here; the benchmark keeps measuring it.
 """
 
 from __future__ import annotations

@@ -29,7 +29,10 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-__all__ = ["SMALL", "VBSR", "Factorisation", "SolverName", "available", "factorize", "mkl_threads"]
+__all__ = [
+    "SMALL", "VBSR", "Factorisation", "SolverName", "available", "default_threads", "factorize",
+    "mkl_threads",
+]
 
 SolverName = Literal["auto", "pardiso", "cholmod", "superlu"]
 #: Below this many unknowns ``"auto"`` uses SuperLU (faster there, see above).
@@ -42,6 +45,33 @@ def _cores() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
         return os.cpu_count() or 1
+
+
+def default_threads() -> int:
+    """MKL threads for a new factorisation: every core if the machine is idle, else one.
+
+    Measured on this 2-core machine (1 mm meshes): idle (load 1.1), 2 threads
+    factor the symmetric system in 9.4 s against 16.4 s with one; busy (load
+    2.5, another job on the second core), 2 threads take 8.0 s against 5.8 s
+    for the asymmetric one and a solve 0.55 s against 0.39 s, because every
+    parallel step waits for the thread that shares its core.  "Idle" is a
+    one-minute load average below ``cores - 0.5``.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> 1 <= default_threads() <= _cores()
+    True
+    """
+    cores = _cores()
+    try:
+        busy = os.getloadavg()[0]
+    except (AttributeError, OSError):  # no load average on this platform
+        return 1
+    return cores if busy < cores - 0.5 else 1
 
 
 @contextlib.contextmanager
@@ -142,8 +172,8 @@ class Factorisation:
         One step of iterative refinement per solve (for an ill-conditioned
         ``A``, e.g. with a stiff elastic tip body; it doubles the solve cost).
     threads : int, optional
-        MKL threads inside PARDISO's factorisation and solves (default: the
-        cores this process may use; see :func:`mkl_threads`).
+        MKL threads inside PARDISO's factorisation and solves (default
+        :func:`default_threads`; see :func:`mkl_threads`).
 
     Attributes
     ----------
@@ -182,7 +212,7 @@ class Factorisation:
                              f"indefinite matrix); available: {have}")
         self.name = solver
         self.refine = bool(refine)
-        self.threads = _cores() if threads is None else threads
+        self.threads = default_threads() if threads is None else threads
         self.direct = self.vbsr = False
         self.A = sp.csr_matrix(A)
         if solver == "pardiso":
@@ -261,7 +291,7 @@ def factorize(A: sp.spmatrix, solver: SolverName = "auto", definite: bool = True
     refine : bool
         One step of iterative refinement per solve.
     threads : int, optional
-        MKL threads inside PARDISO (default: every core of this process).
+        MKL threads inside PARDISO (default :func:`default_threads`).
 
     Returns
     -------

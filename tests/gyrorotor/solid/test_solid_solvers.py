@@ -153,3 +153,13 @@ def test_pattern_kron_rejects_a_full_row():
     p = _Pattern([np.array([[0, 1], [1, 2]])], 3)
     with pytest.raises(ValueError, match="one nonzero per row"):
         p.kron(np.ones(p.nnz), np.ones((3, 3)))
+
+
+@pytest.mark.parametrize("load, cores, expected", [(0.2, 2, 2), (1.4, 2, 2), (1.6, 2, 1),
+                                                   (3.0, 2, 1), (0.0, 1, 1), (2.0, 4, 4)])
+def test_default_threads_use_every_core_only_on_an_idle_machine(monkeypatch, load, cores,
+                                                                expected):
+    monkeypatch.setattr(solvers.os, "getloadavg", lambda: (load, load, load))
+    monkeypatch.setattr(solvers, "_cores", lambda: cores)
+    assert solvers.default_threads() == expected
+    assert factorize(sp.identity(3, format="csr"), "superlu").threads == expected
