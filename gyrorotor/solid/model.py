@@ -235,14 +235,17 @@ class SolidModel:
             k = min(max(count, 12), mats.ndof - 2)
             vals, vecs = spla.eigsh(mats.K, k=k, M=mats.M, sigma=0.0, OPinv=op, tol=MODE_TOL)
             order = np.argsort(vals)
-            have = (vals[order], vecs[:, order])
+            vals, vecs = vals[order], vecs[:, order]
+            kx = mats.K @ vecs
+            res = np.linalg.norm(kx - (mats.M @ vecs) * vals, axis=0) / np.linalg.norm(kx, axis=0)
+            have = (vals, vecs, res)
             self._cache["modes"] = have
-        vals, vecs = have[0][:count], have[1][:, :count]
+        vals, vecs, res = have[0][:count], have[1][:, :count], have[2][:count]
         omega = np.sqrt(np.maximum(vals, 0.0))
         kinds = tuple(classify(self, vecs[:, j]) for j in range(count))
         return SolidModes(frequencies=omega / self.frequency_scale,
                           frequencies_hz=omega / (2 * np.pi), kinds=kinds, shapes=vecs,
-                          model=self)
+                          model=self, residuals=res)
 
     # -------------------------------------------------------------- reduction
     def reduced(self, modes: int = 30, corrections: int | None = None,

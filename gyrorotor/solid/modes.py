@@ -118,6 +118,10 @@ class SolidModes:
         M-orthonormal mode shapes on the free dofs.
     model : SolidModel
         The model (for plotting).
+    residuals : ndarray or None
+        Relative residuals ``|K x - lambda M x| / |K x|`` of the shapes (the
+        eigen-solve stops at :data:`gyrorotor.solid.model.MODE_TOL` on the
+        shift-inverted problem; ARPACK raises if it does not converge).
 
     Examples
     --------
@@ -132,6 +136,7 @@ class SolidModes:
     kinds: tuple[str, ...]
     shapes: np.ndarray
     model: object
+    residuals: np.ndarray | None = None
 
     def plot(self, index: int = 0, ax=None):
         """Deformed mesh of mode ``index`` coloured by displacement (Figs. 4.2-4.3 style).

@@ -11,11 +11,20 @@ Three back ends behind one interface, :func:`factorize`:
 
 ``"auto"`` takes SuperLU below :data:`SMALL` unknowns (measured, asymmetric
 system, 3 mm, 9885 dofs: SuperLU 0.38 s, PARDISO 1.6 s) and otherwise the
-first importable one in that order (1 mm, 99414 dofs: PARDISO 22.7 s,
+first importable one in that order (1 mm, 99414 dofs: PARDISO 5.8-8 s,
 CHOLMOD 74 s; SuperLU took 78 s already at 2 mm / 58.5k dofs).  A solve can
 do one step of iterative refinement (a stiff elastic tip body makes K
-ill-conditioned).
-``benchmarks/bench_solid.py`` measures the three side by side.
+ill-conditioned; the rigid tip needs none: residual 4.4e-12 without it).
+
+PARDISO runs with ``pardisoinit``'s defaults plus variable-block storage
+(:data:`VBSR`), its solve phase is called directly with all right-hand sides
+in one call, and MKL gets :func:`default_threads` threads inside the
+factorisation and the solves only.  Measured side by side at 1 mm (asymmetric
+system, load 2.5, ``benchmarks/bench_solid.py``): factor 7.8 s with the
+defaults on 2 threads, 5.8 s with VBSR on 1 thread; one solve 0.55 s through
+``pypardiso.solve``, 0.39 s direct on 1 thread, 1.11 s refined; 12
+right-hand sides 5.5 s one by one, 1.2 s as one block.
+``benchmarks/bench_solid.py`` measures the back ends side by side (``--solvers``).
 """
 
 from __future__ import annotations

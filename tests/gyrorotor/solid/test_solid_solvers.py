@@ -163,3 +163,20 @@ def test_default_threads_use_every_core_only_on_an_idle_machine(monkeypatch, loa
     monkeypatch.setattr(solvers, "_cores", lambda: cores)
     assert solvers.default_threads() == expected
     assert factorize(sp.identity(3, format="csr"), "superlu").threads == expected
+
+
+def test_stationary_modes_report_their_residuals():
+    pytest.importorskip("skfem")
+    from gyrorotor.model.geometry import Material
+    from gyrorotor.model.sections import Rectangle
+    from gyrorotor.solid.model import MODE_TOL, SolidModel
+
+    m = SolidModel.from_geometry(Rectangle(4e-3, 6e-3), 0.04, Material(70e9, 26.3e9, 2700.0),
+                                 element_size=4e-3)
+    modes = m.stationary_modes(5)
+    assert modes.residuals.shape == (5,)
+    assert np.all(modes.residuals > 0) and np.all(modes.residuals < 10 * MODE_TOL)
+    K, M, x = m.matrices.K, m.matrices.M, modes.shapes[:, 0]
+    lam = (modes.frequencies_hz[0] * 2 * np.pi) ** 2
+    assert np.linalg.norm(K @ x - lam * (M @ x)) / np.linalg.norm(K @ x) == pytest.approx(
+        modes.residuals[0], rel=1e-3, abs=1e-13)
