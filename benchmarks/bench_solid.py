@@ -75,9 +75,13 @@ def _child(target, *args):
     return out
 
 
-def _at_rest(name, h, queue):
+def _at_rest(name, h, threads, queue):
     """Child: the at-rest cost of one system, phase by phase."""
+    from gyrorotor.solid import solvers
     from gyrorotor.solid.modes import classify
+
+    if threads:
+        solvers.default_threads = lambda: threads
 
     section, body = SYSTEMS[name]
     load0 = _load()
@@ -101,7 +105,7 @@ def _at_rest(name, h, queue):
     phases["mesh+other"] = tb - sum(m.matrices.timings.values())
     phases["eigsh"] = tmodes - tk
     phases["kinds"] = tk
-    queue.put((m.matrices.ndof, m.matrices.K.nnz, m.matrices.solver, phases, total, calls[0],
+    queue.put((m.matrices.ndof, m.matrices.K.nnz, m.matrices.lu.threads, phases, total, calls[0],
                modes.frequencies_hz.tolist(), _peak_gb(), load0, _load()))
 
 
@@ -254,26 +258,56 @@ def main() -> None:
     parser.add_argument("--element-size", type=float, default=3e-3)
     parser.add_argument("--solvers", action="store_true", help="compare the sparse solvers")
     parser.add_argument("--skip", nargs="*", default=[], help="solvers to leave out")
+    parser.add_argument("--sections", nargs="*", type=int, default=[1, 2, 3, 4, 5],
+                        help="sections to run (default all; 5 needs --solvers)")
+    parser.add_argument("--threads", nargs="*", type=int, default=[0],
+                        help="MKL threads of section 2 (0: by load, default_threads)")
     args = parser.parse_args()
     h = args.element_size
+    run = set(args.sections)
+    if 1 in run:
+        _small()
+    if 2 in run:
+        _rest(h, args.threads)
+    if 3 in run:
+        print(f"3. before -> after, asymmetric system at {h * 1e3:g} mm (one child process):")
+        for line in _child(_before_after, h):
+            print("   " + line)
+    if 4 in run:
+        _per_speed(h)
+    if args.solvers and 5 in run:
+        print("5. per solver (rigid tip, child process each): factor / static / 12 modes / peak")
+        for name in available():
+            if name not in args.skip:
+                n, tf, ts, te, f1, peak = _child(_solver_run, name, h)
+                print(f"   {name:8s} {n} dofs: {tf:7.2f} s / {ts:6.3f} s / {te:7.2f} s / "
+                      f"{peak:.2f} GB, f1 = {f1:.2f} Hz; {_load()}")
+    print(f"peak memory (this process) {_peak_gb():.2f} GB")
+
+
+def _small() -> None:
     mesh = build_mesh(Rectangle(2e-3, 3e-3), 2e-3, Prism(1e-3, 4e-3, 4e-3, 2710.0), 1e-3)
     beam, tip = RegionMaterial(68.9e9, 0.325, 2710.0), RegionMaterial(68.9e12, 0.325, 2710.0)
     print(f"1. small mesh ({mesh.cells.shape[1]} hexahedra), hex20:")
     tv, _ = _time(lambda: assemble(mesh, beam, tip, kind="hex20"))
     tf, _ = _time(lambda: assemble(mesh, beam, tip, kind="hex20", engine="forms"))
     print(f"   vectorised {tv:.2f} s, scikit-fem forms {tf:.2f} s, ratio {tf / tv:.0f}")
+
+
+def _rest(h: float, threads: list) -> None:
     print(f"2. at rest, element size {h * 1e3:g} mm, hex20, rigid tip: from_geometry + "
           f"stationary_modes(8) (child process each):")
     order = ("mesh+other", "elements", "tie", "factor", "static", "K_sigma", "eigsh", "kinds")
-    for name in SYSTEMS:
-        n, nnz, solver, ph, total, solves, f, peak, l0, l1 = _child(_at_rest, name, h)
-        print(f"   {name}: {n} dofs, nnz(K) {nnz}, {solver}: TOTAL {total:.1f} s "
-              f"(goal < 30 s), peak {peak:.2f} GB, {l0} -> {l1}")
+    for name, t in [(name, t) for t in threads for name in SYSTEMS]:
+        n, nnz, used, ph, total, solves, f, peak, l0, l1 = _child(_at_rest, name, h, t)
+        how = "by load" if not t else "forced"
+        print(f"   {name}: {n} dofs, nnz(K) {nnz}, MKL threads {used} ({how}): TOTAL "
+              f"{total:.1f} s (goal < 30 s), peak {peak:.2f} GB, {l0} -> {l1}")
         print("     " + ", ".join(f"{k} {ph[k]:.2f}" for k in order) + f" s; {solves} solves")
         print(f"     f1..f8 = {np.round(f, 1).tolist()} Hz")
-    print(f"3. before -> after, asymmetric system at {h * 1e3:g} mm (one child process):")
-    for line in _child(_before_after, h):
-        print("   " + line)
+
+
+def _per_speed(h: float) -> None:
     hs = max(h, 3e-3)
     m = SolidModel.from_geometry(SECTION, 0.08, AL, BODY, element_size=hs, element="hex20")
     gal = discretise(m.params, n=25)
@@ -287,14 +321,6 @@ def main() -> None:
         tr /= speeds.size
         print(f"   reduced 3-D, {label} ({red.ndof} coordinates) {tr * 1e3:.2f} ms, Galerkin "
               f"({gal.ndof} coordinates) {tg * 1e3:.2f} ms, ratio {tr / tg:.1f}; {_load()}")
-    if args.solvers:
-        print("5. per solver (rigid tip, child process each): factor / static / 12 modes / peak")
-        for name in available():
-            if name not in args.skip:
-                n, tf, ts, te, f1, peak = _child(_solver_run, name, h)
-                print(f"   {name:8s} {n} dofs: {tf:7.2f} s / {ts:6.3f} s / {te:7.2f} s / "
-                      f"{peak:.2f} GB, f1 = {f1:.2f} Hz; {_load()}")
-    print(f"peak memory (this process) {_peak_gb():.2f} GB")
 
 
 if __name__ == "__main__":
