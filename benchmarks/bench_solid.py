@@ -182,12 +182,14 @@ def _before_after(h, queue):
             solvers._pardiso_vbsr = keep
 
     t_def, fac_def = factor(2, False)
+    ts_def, _ = _time(lambda: fac_def.solve(b1), 3)
+    fac_def = None  # one factor alive at a time (peak memory)
     t_vb1, fac1 = factor(1, True)
+    ts1, _ = _time(lambda: fac1.solve(b1), 3)
+    fac1 = None
     t_vb2, fac = factor(2, True)
     out.append(f"PARDISO factor: defaults (2 threads) {t_def:.2f} s, pardisoinit + VBSR: "
                f"1 thread {t_vb1:.2f} s, 2 threads {t_vb2:.2f} s; {_load()}")
-    ts_def, _ = _time(lambda: fac_def.solve(b1), 3)
-    ts1, _ = _time(lambda: fac1.solve(b1), 3)
     ts2, x = _time(lambda: fac.solve(b1), 3)
     fac.direct = False
     ts_pub, _ = _time(lambda: fac.solve(b1), 3)
@@ -199,7 +201,6 @@ def _before_after(h, queue):
     out.append(f"one solve (best of 3): pypardiso.solve {ts_pub:.3f} s -> direct {ts2:.3f} s "
                f"(2 threads; 1 thread {ts1:.3f} s; defaults, no VBSR {ts_def:.3f} s); refined "
                f"{ts_ref:.3f} s; residual {res[0]:.1e} unrefined, {res[1]:.1e} refined; {_load()}")
-    fac_def = fac1 = None  # free their factors
     t_single, _ = _time(lambda: [fac.solve(b12[:, j]) for j in range(12)])
     t_block, _ = _time(lambda: fac.solve(b12))
     out.append(f"12 right-hand sides: 12 single solves {t_single:.2f} s, one block {t_block:.2f} s;"

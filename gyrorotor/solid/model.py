@@ -233,7 +233,9 @@ class SolidModel:
             # vectors, so that degenerate pairs (the symmetric system) are both found
             op = spla.LinearOperator(mats.K.shape, matvec=mats.solve, dtype=float)
             k = min(max(count, 12), mats.ndof - 2)
-            vals, vecs = spla.eigsh(mats.K, k=k, M=mats.M, sigma=0.0, OPinv=op, tol=MODE_TOL)
+            v0 = np.random.default_rng(12345).standard_normal(mats.ndof)  # reproducible
+            vals, vecs = spla.eigsh(mats.K, k=k, M=mats.M, sigma=0.0, OPinv=op, tol=MODE_TOL,
+                                    v0=v0)
             order = np.argsort(vals)
             vals, vecs = vals[order], vecs[:, order]
             kx = mats.K @ vecs
