@@ -228,9 +228,10 @@ class SolidModel:
         have = self._cache.get("modes")
         if have is None or have[0].size < count:
             mats = self.matrices
-            # ARPACK shift-invert Lanczos with the factorisation of K: faster than the block
-            # Krylov of gyrorotor.solid.eigen at every size tried (bench_solid.py); at least 12
-            # vectors, so that degenerate pairs (the symmetric system) are both found
+            # ARPACK shift-invert Lanczos with the factorisation of K: as fast as the block
+            # Krylov of gyrorotor.solid.eigen at 1 mm with PARDISO's block solves, faster below
+            # (bench_solid.py); at least 12 vectors, so that degenerate pairs (the symmetric
+            # system) are both found
             op = spla.LinearOperator(mats.K.shape, matvec=mats.solve, dtype=float)
             k = min(max(count, 12), mats.ndof - 2)
             v0 = np.random.default_rng(12345).standard_normal(mats.ndof)  # reproducible
