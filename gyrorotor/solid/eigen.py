@@ -20,6 +20,7 @@ import warnings
 from collections.abc import Callable, Iterator
 
 import numpy as np
+import scipy.linalg
 import scipy.sparse as sp
 
 __all__ = ["ConvergenceWarning", "block_eigsh", "dense_single_thread", "m_orthonormal"]
@@ -99,7 +100,8 @@ class ConvergenceWarning(UserWarning):
 
 def block_eigsh(K: sp.spmatrix, M: sp.spmatrix, solve: Callable[[np.ndarray], np.ndarray],
                 count: int, tol: float = 1e-9, block: int | None = None,
-                maxiter: int = 12) -> tuple[np.ndarray, np.ndarray, float]:
+                maxiter: int = 12, start: np.ndarray | None = None,
+                guard: int = 2) -> tuple[np.ndarray, np.ndarray, float]:
     """The ``count`` smallest eigenpairs of ``K x = lambda M x`` (K, M SPD).
 
     Block shift-invert Krylov at the shift 0: the basis V grows by blocks
@@ -124,6 +126,14 @@ def block_eigsh(K: sp.spmatrix, M: sp.spmatrix, solve: Callable[[np.ndarray], np
         Columns per step (default ``count + max(4, count // 2)``).
     maxiter : int
         Largest number of block steps.
+    start : ndarray (n, k), optional
+        Start block approximating the wanted eigenvectors (k >= count; e.g. a
+        coarse model's modes, :mod:`gyrorotor.solid.coarse`), used instead of
+        ``K^-1 M R`` for a random R; ``block`` is then ``k + guard``.
+    guard : int
+        Random columns appended to ``start`` (>= 0), so that a direction the
+        start misses (a symmetry class, the second copy of a double mode) is
+        still found.
 
     Returns
     -------
@@ -146,16 +156,29 @@ def block_eigsh(K: sp.spmatrix, M: sp.spmatrix, solve: Callable[[np.ndarray], np
         raise ValueError(f"count={count!r} is invalid: must be an int in [1, {n - 1}]")
     if not (isinstance(tol, float | int) and tol > 0):
         raise ValueError(f"tol={tol!r} is invalid: must be > 0")
-    p = min(block or count + max(4, count // 2), n)
+    if isinstance(maxiter, bool) or not isinstance(maxiter, int | np.integer) or maxiter < 1:
+        raise ValueError(f"maxiter={maxiter!r} is invalid: must be an int >= 1")
+    if start is not None:
+        start = np.asarray(start, dtype=float)
+        if start.ndim != 2 or start.shape[0] != n or start.shape[1] < count:
+            raise ValueError(f"start must have shape ({n}, k) with k >= count = {count}, got "
+                             f"{start.shape}")
+        if isinstance(guard, bool) or not isinstance(guard, int | np.integer) or guard < 0:
+            raise ValueError(f"guard={guard!r} is invalid: must be an int >= 0")
+        p = min(start.shape[1] + guard, n)
+    else:
+        p = min(block or count + max(4, count // 2), n)
     if p < count:
         raise ValueError(f"block={block!r} is invalid: must be >= count = {count}")
     with dense_single_thread():
-        x, krylov = _block_krylov(M, solve, count, tol, p, maxiter, n)
-        kx = K @ x
-        vals = np.einsum("ij,ij->j", x, kx)  # Rayleigh quotients (x is M-normalised)
-        order = np.argsort(vals)
-        vals, x, kx = vals[order], x[:, order], kx[:, order]
-        r = kx - (M @ x) * vals
+        x, krylov = _block_krylov(M, solve, count, tol, p, maxiter, n, start)
+        # Rayleigh-Ritz on the smoothed Ritz vectors S x / theta (in the range of K^-1, so their
+        # residual in K is the Krylov residual; the Ritz vectors V y themselves carry the rough
+        # part of the start block, which K amplifies): M-orthonormal, ascending
+        kx, mx = K @ x, M @ x
+        vals, Z = scipy.linalg.eigh(0.5 * (x.T @ kx + kx.T @ x), 0.5 * (x.T @ mx + mx.T @ x))
+        x, kx, mx = x @ Z, kx @ Z, mx @ Z
+        r = kx - mx * vals
         true = float(np.max(np.linalg.norm(r, axis=0) / np.linalg.norm(kx, axis=0)))
     if krylov > tol:
         warnings.warn(f"block_eigsh: residual {krylov:.1e} > tol = {tol:.1e} after "
@@ -178,9 +201,13 @@ def _orthonormalise(X, MX_of, V, MV):
     return X, MX
 
 
-def _block_krylov(M, solve, count, tol, p, maxiter, n):
+def _block_krylov(M, solve, count, tol, p, maxiter, n, start=None):
     rng = np.random.default_rng(12345)
-    V, MV = _orthonormalise(solve(M @ rng.standard_normal((n, p))), lambda X: M @ X, None, None)
+    if start is None:
+        V0 = solve(M @ rng.standard_normal((n, p)))
+    else:  # the start block and `guard` raw random columns (smoothed by the first step)
+        V0 = np.column_stack([start, rng.standard_normal((n, p - start.shape[1]))])
+    V, MV = _orthonormalise(V0, lambda X: M @ X, None, None)
     W = np.empty((n, 0))
     res = np.inf
     for _ in range(maxiter):
@@ -190,8 +217,9 @@ def _block_krylov(M, solve, count, tol, p, maxiter, n):
         T = MV[:, :m].T @ W
         theta, Y = np.linalg.eigh(0.5 * (T + T.T))
         theta, Y = theta[::-1][:count], Y[:, ::-1][:, :count]
+        sx = W @ Y
         x = V[:, :m] @ Y
-        r = W @ Y - x * theta
+        r = sx - x * theta
         res = float(np.max(np.sqrt(np.einsum("ij,ij->j", r, M @ r)) / theta))
         if res < tol or m + p > n:
             break
@@ -199,4 +227,4 @@ def _block_krylov(M, solve, count, tol, p, maxiter, n):
         if new.shape[1] == 0:
             break
         V, MV = np.hstack([V, new]), np.hstack([MV, Mnew])
-    return x, res
+    return sx / theta, res

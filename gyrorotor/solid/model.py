@@ -48,7 +48,12 @@ from gyrorotor.model.geometry import Cylinder, Material, Prism
 from gyrorotor.model.params import BeamTipBody, from_geometry
 from gyrorotor.model.sections import Circle, CircularTube, Rectangle, RectangularTube
 from gyrorotor.solid.assembly import ElementKind, Matrices, RegionMaterial, assemble
-from gyrorotor.solid.eigen import dense_single_thread, m_orthonormal
+from gyrorotor.solid.eigen import (
+    ConvergenceWarning,
+    block_eigsh,
+    dense_single_thread,
+    m_orthonormal,
+)
 from gyrorotor.solid.mesh import SolidMesh, build_mesh
 from gyrorotor.solid.modes import SolidModes, classify
 from gyrorotor.solid.reduced import ReducedSolid, section_rows
@@ -60,6 +65,15 @@ __all__ = ["MODE_TOL", "ReductionWarning", "SolidModel"]
 #: problem): the frequencies carry about MODE_TOL^2, the shapes MODE_TOL.  At 1 mm 1e-6
 #: takes 26-33 solves, 1e-8 to 1e-12 take 40 (measured, symmetric system, 12 modes).
 MODE_TOL = 1e-6
+
+#: Above this many unknowns the stationary modes start from a coarse model's modes (element
+#: size COARSE_FACTOR times larger, interpolated: gyrorotor.solid.coarse) and converge by block
+#: shift-invert Krylov (gyrorotor.solid.eigen.block_eigsh) in at most BLOCK_STEPS block solves,
+#: else ARPACK runs.  Block solves cost 3-4x less per column than single ones at 1 mm, so 3
+#: blocks beat ARPACK's 26-33 single solves there (bench_solid.py); below, ARPACK is faster.
+BLOCK_MIN = 50_000
+COARSE_FACTOR = 3.0
+BLOCK_STEPS = 4
 
 
 class ReductionWarning(UserWarning):
@@ -185,7 +199,12 @@ class SolidModel:
             elastic = RegionMaterial(material.E * tip_stiffness, material.nu, tip_body.density)
         mats = assemble(mesh, beam, elastic, kind=element, intorder=intorder,
                         rigid=tip_body if rigid else None, solver=solver)
-        return cls(params, mesh, mats, element, float(element_size))
+        model = cls(params, mesh, mats, element, float(element_size))
+        model._cache["inputs"] = dict(  # for the coarse start of stationary_modes
+            section=section, length=length, material=material, tip_body=tip_body,
+            element=element, tip_stiffness=tip_stiffness, intorder=intorder, tip=tip,
+            solver=solver)
+        return model
 
     # ----------------------------------------------------------------- units
     @property
@@ -227,28 +246,61 @@ class SolidModel:
             raise ValueError(f"count={count!r} is invalid: must be < ndof = {self.matrices.ndof}")
         have = self._cache.get("modes")
         if have is None or have[0].size < count:
-            mats = self.matrices
-            # ARPACK shift-invert Lanczos with the factorisation of K: as fast as the block
-            # Krylov of gyrorotor.solid.eigen at 1 mm with PARDISO's block solves, faster below
-            # (bench_solid.py); at least 12 vectors, so that degenerate pairs (the symmetric
-            # system) are both found
-            op = spla.LinearOperator(mats.K.shape, matvec=mats.solve, dtype=float)
-            k = min(max(count, 12), mats.ndof - 2)
-            v0 = np.random.default_rng(12345).standard_normal(mats.ndof)  # reproducible
-            vals, vecs = spla.eigsh(mats.K, k=k, M=mats.M, sigma=0.0, OPinv=op, tol=MODE_TOL,
-                                    v0=v0)
-            order = np.argsort(vals)
-            vals, vecs = vals[order], vecs[:, order]
-            kx = mats.K @ vecs
-            res = np.linalg.norm(kx - (mats.M @ vecs) * vals, axis=0) / np.linalg.norm(kx, axis=0)
-            have = (vals, vecs, res)
+            have = self._block_modes(count) or self._arpack_modes(count)
             self._cache["modes"] = have
         vals, vecs, res = have[0][:count], have[1][:, :count], have[2][:count]
         omega = np.sqrt(np.maximum(vals, 0.0))
         kinds = tuple(classify(self, vecs[:, j]) for j in range(count))
         return SolidModes(frequencies=omega / self.frequency_scale,
                           frequencies_hz=omega / (2 * np.pi), kinds=kinds, shapes=vecs,
-                          model=self, residuals=res)
+                          model=self, residuals=res, method=have[3])
+
+    def _residuals(self, vals, vecs):
+        kx = self.matrices.K @ vecs
+        r = kx - (self.matrices.M @ vecs) * vals
+        return np.linalg.norm(r, axis=0) / np.linalg.norm(kx, axis=0)
+
+    def _arpack_modes(self, count):
+        mats = self.matrices
+        # ARPACK shift-invert Lanczos with the factorisation of K; at least 12 vectors, so
+        # that degenerate pairs (the symmetric system) are both found
+        op = spla.LinearOperator(mats.K.shape, matvec=mats.solve, dtype=float)
+        k = min(max(count, 12), mats.ndof - 2)
+        v0 = np.random.default_rng(12345).standard_normal(mats.ndof)  # reproducible
+        vals, vecs = spla.eigsh(mats.K, k=k, M=mats.M, sigma=0.0, OPinv=op, tol=MODE_TOL, v0=v0)
+        order = np.argsort(vals)
+        vals, vecs = vals[order], vecs[:, order]
+        return vals, vecs, self._residuals(vals, vecs), "arpack"
+
+    def _block_modes(self, count):
+        """Block Krylov from the coarse model's modes, or None (small model, no convergence)."""
+        from gyrorotor.solid.coarse import coarse_start
+
+        inputs = self._cache.get("inputs")
+        mats = self.matrices
+        size = COARSE_FACTOR * self.element_size
+        if inputs is None or mats.ndof <= BLOCK_MIN or size > inputs["length"] / 2:
+            return None
+        coarse = SolidModel.from_geometry(**inputs, element_size=size)
+        p = count + max(8, count // 2)  # 16 for 8 modes: 3 blocks of 18 at 1 mm (measured)
+        if p + 2 >= coarse.matrices.ndof:
+            return None
+        cmodes = coarse.stationary_modes(p)
+        start = coarse_start(coarse, self, cmodes.shapes)
+        del coarse
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", ConvergenceWarning)
+            try:
+                vals, vecs, _ = block_eigsh(mats.K, mats.M, mats.solve, count, tol=MODE_TOL,
+                                            maxiter=BLOCK_STEPS, start=start)
+            except ConvergenceWarning:
+                return None
+        # the coarse mesh is stiffer: a fine frequency far above the coarse one of the same
+        # index means a missed mode (e.g. one copy of a double mode), so ARPACK runs instead
+        hz = np.sqrt(np.maximum(vals, 0.0)) / (2 * np.pi)
+        if vals.size < count or np.any(hz > 1.02 * cmodes.frequencies_hz[:vals.size]):
+            return None
+        return vals, vecs, self._residuals(vals, vecs), "block"
 
     # -------------------------------------------------------------- reduction
     def reduced(self, modes: int = 30, corrections: int | None = None,

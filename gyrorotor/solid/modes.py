@@ -122,6 +122,9 @@ class SolidModes:
         Relative residuals ``|K x - lambda M x| / |K x|`` of the shapes (the
         eigen-solve stops at :data:`gyrorotor.solid.model.MODE_TOL` on the
         shift-inverted problem; ARPACK raises if it does not converge).
+    method : str or None
+        Eigen-solver that ran: ``"arpack"`` or ``"block"`` (block Krylov from
+        a coarse model's modes, :meth:`SolidModel.stationary_modes`).
 
     Examples
     --------
@@ -137,6 +140,7 @@ class SolidModes:
     shapes: np.ndarray
     model: object
     residuals: np.ndarray | None = None
+    method: str | None = None
 
     def plot(self, index: int = 0, ax=None):
         """Deformed mesh of mode ``index`` coloured by displacement (Figs. 4.2-4.3 style).
