@@ -34,6 +34,7 @@ import numpy as np
 from gyrorotor.model.build import discretise
 from gyrorotor.model.geometry import Material, Prism
 from gyrorotor.model.sections import Rectangle, RectangularTube
+from gyrorotor.solid import model as solid_model
 from gyrorotor.solid.assembly import RegionMaterial, assemble
 from gyrorotor.solid.mesh import build_mesh
 from gyrorotor.solid.model import SolidModel
@@ -75,13 +76,16 @@ def _child(target, *args):
     return out
 
 
-def _at_rest(name, h, threads, queue):
-    """Child: the at-rest cost of one system, phase by phase."""
+def _at_rest(name, h, threads, path, queue):
+    """Child: the at-rest cost of one system, phase by phase (``path``: eigen-solver)."""
+    from gyrorotor.solid import model as solid_model
     from gyrorotor.solid import solvers
     from gyrorotor.solid.modes import classify
 
     if threads:
         solvers.default_threads = lambda: threads
+    if path == "arpack":  # the previous code path: ARPACK at every size
+        solid_model.BLOCK_MIN = 10**12
 
     section, body = SYSTEMS[name]
     load0 = _load()
@@ -91,8 +95,11 @@ def _at_rest(name, h, threads, queue):
     calls = [0]
     solve = m.matrices.lu.solve
 
+    cols = [0]
+
     def counted(b):
         calls[0] += 1
+        cols[0] += 1 if b.ndim == 1 else b.shape[1]
         return solve(b)
 
     m.matrices.lu.solve = counted
@@ -103,9 +110,10 @@ def _at_rest(name, h, threads, queue):
     total = time.perf_counter() - t0
     phases = dict(m.matrices.timings)
     phases["mesh+other"] = tb - sum(m.matrices.timings.values())
-    phases["eigsh"] = tmodes - tk
+    phases["eigen"] = tmodes - tk
     phases["kinds"] = tk
-    queue.put((m.matrices.ndof, m.matrices.K.nnz, m.matrices.lu.threads, phases, total, calls[0],
+    queue.put((m.matrices.ndof, m.matrices.K.nnz, m.matrices.lu.threads, phases, total,
+               (calls[0], cols[0], modes.method, float(modes.residuals.max())),
                modes.frequencies_hz.tolist(), _peak_gb(), load0, _load()))
 
 
@@ -297,15 +305,22 @@ def _small() -> None:
 
 def _rest(h: float, threads: list) -> None:
     print(f"2. at rest, element size {h * 1e3:g} mm, hex20, rigid tip: from_geometry + "
-          f"stationary_modes(8) (child process each):")
-    order = ("mesh+other", "elements", "tie", "factor", "static", "K_sigma", "eigsh", "kinds")
-    for name, t in [(name, t) for t in threads for name in SYSTEMS]:
-        n, nnz, used, ph, total, solves, f, peak, l0, l1 = _child(_at_rest, name, h, t)
-        how = "by load" if not t else "forced"
-        print(f"   {name}: {n} dofs, nnz(K) {nnz}, MKL threads {used} ({how}): TOTAL "
-              f"{total:.1f} s (goal < 30 s), peak {peak:.2f} GB, {l0} -> {l1}")
-        print("     " + ", ".join(f"{k} {ph[k]:.2f}" for k in order) + f" s; {solves} solves")
-        print(f"     f1..f8 = {np.round(f, 1).tolist()} Hz")
+          f"stationary_modes(8) (child process each), ARPACK (the previous path) and the "
+          f"default (block Krylov from a {solid_model.COARSE_FACTOR:g}x coarser model above "
+          f"{solid_model.BLOCK_MIN} unknowns) side by side:")
+    order = ("mesh+other", "elements", "tie", "factor", "static", "K_sigma", "eigen", "kinds")
+    for t in threads:
+        for name in SYSTEMS:
+            for path in ("arpack", "default"):
+                n, nnz, used, ph, total, (solves, cols, method, res), f, peak, l0, l1 = _child(
+                    _at_rest, name, h, t, path)
+                how = "by load" if not t else "forced"
+                print(f"   {name}, {path} ({method}): {n} dofs, nnz(K) {nnz}, MKL threads {used} "
+                      f"({how}): TOTAL {total:.1f} s (goal < 30 s), eigen {ph['eigen']:.2f} s, "
+                      f"peak {peak:.2f} GB, {l0} -> {l1}")
+                print("     " + ", ".join(f"{k} {ph[k]:.2f}" for k in order)
+                      + f" s; {solves} solves ({cols} columns), largest residual {res:.1e}")
+                print(f"     f1..f8 = {np.round(f, 2).tolist()} Hz")
 
 
 def _per_speed(h: float) -> None:
