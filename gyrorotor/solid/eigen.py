@@ -6,11 +6,19 @@ than one solve per column (PARDISO's solve phase with a block of 12 columns,
 Lanczos (``eigsh``) asks for one column at a time.  Here the subspace grows by
 blocks ``K^-1 M V_j``, M-orthonormalised twice against the basis, the
 Rayleigh-Ritz step reuses those blocks (no product with K until the end), and
-the iteration stops when every wanted Krylov residual is below ``tol``.  A
-block Krylov space of degree d needs about as many steps as a single-vector
-one of the same degree, so it needs more columns in all than ARPACK (1 mm,
-symmetric system, 8 modes: 5-6 blocks of 10-12 against 26-33 single solves)
-and it stays the slower choice here; the benchmark keeps measuring it.
+the iteration stops when every wanted Krylov residual is below ``tol``.  The
+result is the Rayleigh-Ritz pairs of the smoothed Ritz vectors ``S x / theta``
+(in the range of K^-1, so their residual in K is the Krylov residual).
+
+From a random start a block Krylov space of degree d needs about as many
+steps as a single-vector one of the same degree, so it needs more columns in
+all than ARPACK (1 mm, symmetric system, 8 modes: 5-6 blocks of 10-12 against
+26-33 single solves) and is no faster.  From a **start block** that already
+approximates the wanted modes (``start=``: a coarse model's modes interpolated,
+:mod:`gyrorotor.solid.coarse`) it converges in 3 blocks of 18 columns at 1 mm
+and takes about 10 s against ARPACK's 17-18 s (``benchmarks/bench_solid.py``),
+which is how :meth:`gyrorotor.solid.model.SolidModel.stationary_modes` uses it
+above ``BLOCK_MIN`` unknowns.
 """
 
 from __future__ import annotations

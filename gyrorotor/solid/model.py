@@ -232,6 +232,16 @@ class SolidModel:
     def stationary_modes(self, count: int = 8) -> SolidModes:
         """The first ``count`` modes at rest, ascending, with their kinds.
 
+        Up to :data:`BLOCK_MIN` unknowns ARPACK (shift-invert Lanczos, at least 12
+        vectors so that both copies of a double mode are found).  Above, block
+        shift-invert Krylov started from the ``count + max(8, count // 2)`` modes of
+        the same geometry at a :data:`COARSE_FACTOR` times larger element size,
+        interpolated onto this mesh, plus 2 random columns, converged to
+        :data:`MODE_TOL`; ARPACK runs instead if that takes more than
+        :data:`BLOCK_STEPS` block solves or if a frequency lies more than 2 % above
+        the coarse one of the same index (a missed mode).  ``.method`` says which
+        ran, ``.residuals`` gives the residual of every mode.
+
         Parameters
         ----------
         count : int
