@@ -71,9 +71,12 @@ MODE_TOL = 1e-6
 #: shift-invert Krylov (gyrorotor.solid.eigen.block_eigsh) in at most BLOCK_STEPS block solves,
 #: else ARPACK runs.  Block solves cost 3-4x less per column than single ones at 1 mm, so 3
 #: blocks beat ARPACK's 26-33 single solves there (bench_solid.py); below, ARPACK is faster.
+#: Only for at most BLOCK_COUNT modes: 30 modes (reduced()) need 6 blocks of 47 columns at 1 mm,
+#: 32 s against ARPACK's 23 s (asymmetric system, measured), as the higher modes converge slower.
 BLOCK_MIN = 50_000
 COARSE_FACTOR = 3.0
 BLOCK_STEPS = 4
+BLOCK_COUNT = 12
 
 
 class ReductionWarning(UserWarning):
@@ -232,8 +235,9 @@ class SolidModel:
     def stationary_modes(self, count: int = 8) -> SolidModes:
         """The first ``count`` modes at rest, ascending, with their kinds.
 
-        Up to :data:`BLOCK_MIN` unknowns ARPACK (shift-invert Lanczos, at least 12
-        vectors so that both copies of a double mode are found).  Above, block
+        Up to :data:`BLOCK_MIN` unknowns or for more than :data:`BLOCK_COUNT`
+        modes, ARPACK (shift-invert Lanczos, at least 12 vectors so that both
+        copies of a double mode are found).  Otherwise block
         shift-invert Krylov started from the ``count + max(8, count // 2)`` modes of
         the same geometry at a :data:`COARSE_FACTOR` times larger element size,
         interpolated onto this mesh, plus 2 random columns, converged to
@@ -289,7 +293,8 @@ class SolidModel:
         inputs = self._cache.get("inputs")
         mats = self.matrices
         size = COARSE_FACTOR * self.element_size
-        if inputs is None or mats.ndof <= BLOCK_MIN or size > inputs["length"] / 2:
+        if (inputs is None or mats.ndof <= BLOCK_MIN or count > BLOCK_COUNT
+                or size > inputs["length"] / 2):
             return None
         coarse = SolidModel.from_geometry(**inputs, element_size=size)
         p = count + max(8, count // 2)  # 16 for 8 modes: 3 blocks of 18 at 1 mm (measured)

@@ -173,6 +173,10 @@ def test_block_path_falls_back_when_a_mode_is_missing(monkeypatch):
     assert modes.frequencies_hz[1] == pytest.approx(modes.frequencies_hz[0], rel=1e-6)
 
 
-def test_small_models_and_models_without_inputs_use_arpack(pair):
+def test_small_models_and_many_modes_use_arpack(monkeypatch, pair):
     assert pair[1].matrices.ndof < solid_model.BLOCK_MIN
     assert pair[1].stationary_modes(4).method == "arpack"
+    monkeypatch.setattr(solid_model, "BLOCK_MIN", 0)
+    section, body = SYSTEMS["asymmetric"]
+    m = SolidModel.from_geometry(section, 0.08, AL, body, element_size=4e-3, element="hex20")
+    assert m.stationary_modes(solid_model.BLOCK_COUNT + 1).method == "arpack"
