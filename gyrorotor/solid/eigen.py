@@ -15,8 +15,8 @@ steps as a single-vector one of the same degree, so it needs more columns in
 all than ARPACK (1 mm, symmetric system, 8 modes: 5-6 blocks of 10-12 against
 26-33 single solves) and is no faster.  From a **start block** that already
 approximates the wanted modes (``start=``: a coarse model's modes interpolated,
-:mod:`gyrorotor.solid.coarse`) it converges in 3 blocks of 18 columns at 1 mm
-and takes about 10 s against ARPACK's 17-18 s (``benchmarks/bench_solid.py``),
+:mod:`gyrorotor.solid.coarse`) it converges in 3 blocks at 1 mm
+(22 columns each) and takes 8-10 s against ARPACK's 12-18 s (``benchmarks/bench_solid.py``),
 which is how :meth:`gyrorotor.solid.model.SolidModel.stationary_modes` uses it
 above ``BLOCK_MIN`` unknowns.
 """

@@ -238,7 +238,7 @@ class SolidModel:
         Up to :data:`BLOCK_MIN` unknowns or for more than :data:`BLOCK_COUNT`
         modes, ARPACK (shift-invert Lanczos, at least 12 vectors so that both
         copies of a double mode are found).  Otherwise block
-        shift-invert Krylov started from the ``count + max(8, count // 2)`` modes of
+        shift-invert Krylov started from the ``count + max(12, count // 2)`` modes of
         the same geometry at a :data:`COARSE_FACTOR` times larger element size,
         interpolated onto this mesh, plus 2 random columns, converged to
         :data:`MODE_TOL`; ARPACK runs instead if that takes more than
@@ -297,7 +297,7 @@ class SolidModel:
                 or size > inputs["length"] / 2):
             return None
         coarse = SolidModel.from_geometry(**inputs, element_size=size)
-        p = count + max(8, count // 2)  # 16 for 8 modes: 3 blocks of 18 at 1 mm (measured)
+        p = count + max(12, count // 2)  # 20 for 8 modes: 3 blocks of 22 at 1 mm (measured)
         if p + 2 >= coarse.matrices.ndof:
             return None
         cmodes = coarse.stationary_modes(p)
