@@ -7,7 +7,10 @@ Prints, each line with ``os.getloadavg()`` (the machine is shared, timings are n
    mesh and the issue's goal: under 30 s each), one child process per system so that its
    peak memory is its own: ``SolidModel.from_geometry(...)`` + ``stationary_modes(8)``
    with the phase breakdown (mesh, element integration and sparse pattern, restriction and
-   rigid tie, factorisation, static solve, K_sigma, eigen-solve, mode kinds);
+   rigid tie, factorisation, static solve, K_sigma, eigen-solve, mode kinds), once with
+   ARPACK (the previous path) and once with the default (above ``BLOCK_MIN`` unknowns the
+   block Krylov from a coarse model's modes), side by side, with the eigen-solver's block
+   solves, columns and largest residual;
 3. **before / after** of each change, on the asymmetric system's K and M at the same
    size, in one child process: element integration by einsum loops vs batched matmul,
    COO -> CSR per 3 x 3 block plus Kronecker sums vs one sorted pattern, PARDISO with its
