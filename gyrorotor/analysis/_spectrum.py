@@ -18,10 +18,13 @@ distance to a linearly predicted eigenvalue, solved as an optimal assignment.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import numpy as np
+from scipy.linalg import lapack as _lapack
 from scipy.optimize import linear_sum_assignment
 
+from gyrorotor._blas import blas_single_thread
 from gyrorotor.model.discretisation import Discretisation
 
 __all__ = [
@@ -100,9 +103,7 @@ class Spectrum:
 
 def solve(model: Discretisation, speed: float) -> Spectrum:
     """Eigen-solve at ``speed`` and keep the branch representatives."""
-    lam, vec = model.eig(speed)
-    idx = half(lam)
-    q = vec[: model.ndof, idx]
+    lam, q, idx = _eig_half(model, speed)
     mq, gq = _products(model, q)
     scale = 1.0 / np.sqrt(np.real(np.sum(q.conj() * mq, axis=0)))
     # fix the phase (largest component real positive) for reproducibility
@@ -111,6 +112,37 @@ def solve(model: Discretisation, speed: float) -> Spectrum:
     scale = scale * (np.abs(phase) / phase)
     q, mq, gq = q * scale, mq * scale, gq * scale
     return Spectrum(float(speed), lam[idx], q, status(lam), _signs(speed, lam[idx], q, mq, gq))
+
+
+def _eig_half(model: Discretisation, speed: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """All eigenvalues, and the ``q`` parts of the representatives' eigenvectors.
+
+    LAPACK's ``dgeev`` (as in ``model.eig``), but only the representatives'
+    complex vectors are formed, from LAPACK's real pairs: ``scipy.linalg.eig``
+    builds all ``2 n`` of them in a Python loop.
+    """
+    A = model.state_matrix(speed)
+    n = model.ndof
+    with blas_single_thread():
+        wr, wi, _, vr, info = _lapack.dgeev(A, compute_vl=0, compute_vr=1,
+                                            lwork=_lwork(A.shape[0]), overwrite_a=1)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"dgeev failed at speed {speed!r} (info={info})")
+    lam = wr + 1j * wi
+    idx = half(lam)
+    # a pair is stored as columns (re, im) from its member with wi > 0; wi < 0 is its conjugate
+    first = np.where(wi[idx] < 0, idx - 1, idx)
+    second = np.clip(first + 1, 0, lam.size - 1)
+    sign = np.where(wi[idx] > 0, 1.0, np.where(wi[idx] < 0, -1.0, 0.0))
+    q = vr[:n, first] + 1j * sign * vr[:n, second]
+    return lam, q, idx
+
+
+@cache
+def _lwork(size: int) -> int:
+    """LAPACK's optimal ``dgeev`` workspace (as ``scipy.linalg.eig`` asks for)."""
+    work, info = _lapack.dgeev_lwork(size, compute_vl=0, compute_vr=1)
+    return max(1, int(work.real)) if info == 0 else 4 * size
 
 
 def _products(model: Discretisation, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
