@@ -36,7 +36,8 @@ import numpy as np
 
 from gyrorotor.model.build import discretise
 from gyrorotor.model.geometry import Material, Prism
-from gyrorotor.model.sections import Rectangle, RectangularTube
+from gyrorotor.model.params import table_2_1_geometry
+from gyrorotor.model.sections import Rectangle
 from gyrorotor.solid import model as solid_model
 from gyrorotor.solid.assembly import RegionMaterial, assemble
 from gyrorotor.solid.mesh import build_mesh
@@ -44,12 +45,7 @@ from gyrorotor.solid.model import SolidModel
 from gyrorotor.solid.solvers import available
 
 AL = Material(68.9e9, 26e9, 2710.0)
-SYSTEMS = {
-    "asymmetric": (RectangularTube(10e-3, 12.5e-3, 6e-3, 8.5e-3),
-                   Prism(10e-3, 15e-3, 20e-3, 2710.0)),
-    "symmetric": (RectangularTube(10.4e-3, 10.4e-3, 6e-3, 6e-3),
-                  Prism(10e-3, 17.1e-3, 17.1e-3, 2710.0)),
-}
+SYSTEMS = {name: table_2_1_geometry(name) for name in ("asymmetric", "symmetric")}
 SECTION, BODY = SYSTEMS["asymmetric"]
 
 

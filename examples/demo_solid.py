@@ -19,19 +19,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from gyrorotor.analysis.sweep import sweep  # noqa: E402
-from gyrorotor.model.geometry import Material, Prism  # noqa: E402
-from gyrorotor.model.sections import RectangularTube  # noqa: E402
+from gyrorotor.model.geometry import Material  # noqa: E402
+from gyrorotor.model.params import table_2_1_geometry  # noqa: E402
 from gyrorotor.solid.campbell import comparison_plot  # noqa: E402
 from gyrorotor.solid.model import SolidModel  # noqa: E402
 
 TITLE = "gyrorotor.solid: Chapter 4 in the rotating frame (3-D, 3 mm hex20)"
 AL = Material(68.9e9, 26e9, 2710.0)
-SYSTEMS = {  # Table 2.1 (ERRATA.md)
-    "symmetric": (RectangularTube(10.4e-3, 10.4e-3, 6e-3, 6e-3),
-                  Prism(10e-3, 17.1e-3, 17.1e-3, 2710.0)),
-    "asymmetric": (RectangularTube(10e-3, 12.5e-3, 6e-3, 8.5e-3),
-                   Prism(10e-3, 15e-3, 20e-3, 2710.0)),
-}
+SYSTEMS = {name: table_2_1_geometry(name) for name in ("symmetric", "asymmetric")}
 ANSYS = {  # Tables 4.1 and 4.2, Hz
     "symmetric": [809.3, 809.4, 4758.3, 5708.5, 5708.7, 10795.0, 14886.6, 14886.6],
     "asymmetric": [807.3, 980.0, 4910.5, 5647.0, 6670.5, 10795.0, 14604.9, 16848.9],

@@ -38,16 +38,11 @@ def system(preset: str):
     >>> system("asymmetric")[0].outer2
     0.0125
     """
-    from gyrorotor.model.geometry import Prism
-    from gyrorotor.model.sections import RectangularTube
+    from gyrorotor.model.params import table_2_1_geometry
 
-    if preset == "symmetric":
-        return (RectangularTube(10.4e-3, 10.4e-3, 6e-3, 6e-3),
-                Prism(10e-3, 17.1e-3, 17.1e-3, 2710.0))
-    if preset == "asymmetric":
-        return (RectangularTube(10e-3, 12.5e-3, 6e-3, 8.5e-3),
-                Prism(10e-3, 15e-3, 20e-3, 2710.0))
-    raise ValueError(f"preset={preset!r} is unknown; valid: 'symmetric', 'asymmetric'")
+    if preset not in ("symmetric", "asymmetric"):
+        raise ValueError(f"preset={preset!r} is unknown; valid: 'symmetric', 'asymmetric'")
+    return table_2_1_geometry(preset)
 
 
 def register(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:

@@ -54,6 +54,7 @@ __all__ = [
     "PhysicalityWarning",
     "Scales",
     "from_geometry",
+    "table_2_1_geometry",
 ]
 
 
@@ -299,6 +300,35 @@ ASYMMETRIC = BeamTipBody(
 )
 
 
+def table_2_1_geometry(system: str) -> tuple[RectangularTube, Prism]:
+    """Section and tip body of a Table 2.1 system (as corrected in ERRATA.md), SI units.
+
+    The beam is 80 mm of aluminium (``Material(68.9e9, 26e9, 2710.0)``) in
+    both systems.
+
+    Parameters
+    ----------
+    system : {"symmetric", "asymmetric"}
+        The system.
+
+    Returns
+    -------
+    (RectangularTube, Prism)
+
+    Examples
+    --------
+    >>> table_2_1_geometry("asymmetric")[0].outer2
+    0.0125
+    """
+    if system == "symmetric":
+        return (RectangularTube(10.4e-3, 10.4e-3, 6e-3, 6e-3),
+                Prism(10e-3, 17.1e-3, 17.1e-3, 2710.0))
+    if system == "asymmetric":
+        return (RectangularTube(10e-3, 12.5e-3, 6e-3, 8.5e-3),
+                Prism(10e-3, 15e-3, 20e-3, 2710.0))
+    raise ValueError(f"system={system!r} is unknown; valid: 'symmetric', 'asymmetric'")
+
+
 def _table_2_1() -> dict[str, BeamTipBody]:
     # Table 2.1 as corrected in ERRATA.md: aluminium, L = 80 mm, d = half the body length
     material = Material(68.9e9, 26e9, 2710.0, poisson=0.3)
@@ -306,13 +336,15 @@ def _table_2_1() -> dict[str, BeamTipBody]:
     # for both systems; the rectangular tube's own box factors would be 0.3552 and 0.5155.
     square_box = cowper_box(1.0, 1.0, 1.0, 1.0, material.poisson)
     return {
-        "symmetric": from_geometry(
-            RectangularTube(10.4e-3, 10.4e-3, 6e-3, 6e-3), 0.08, material,
-            Prism(10e-3, 17.1e-3, 17.1e-3, 2710.0)),
-        "asymmetric": from_geometry(
-            RectangularTube(10e-3, 12.5e-3, 6e-3, 8.5e-3), 0.08, material,
-            Prism(10e-3, 15e-3, 20e-3, 2710.0), shear_factors=(square_box, square_box)),
+        "symmetric": from_geometry(*_with(table_2_1_geometry("symmetric"), material)),
+        "asymmetric": from_geometry(*_with(table_2_1_geometry("asymmetric"), material),
+                                    shear_factors=(square_box, square_box)),
     }
+
+
+def _with(geometry: tuple[RectangularTube, Prism], material: Material) -> tuple:
+    section, body = geometry
+    return section, 0.08, material, body
 
 
 def from_geometry(

@@ -9,7 +9,8 @@ import scipy.sparse.linalg as spla
 
 pytest.importorskip("skfem")
 
-from gyrorotor.model.geometry import Material, Prism  # noqa: E402
+from gyrorotor.model.geometry import Material  # noqa: E402
+from gyrorotor.model.params import table_2_1_geometry  # noqa: E402
 from gyrorotor.model.sections import Rectangle, RectangularTube  # noqa: E402
 from gyrorotor.solid import model as solid_model  # noqa: E402
 from gyrorotor.solid.coarse import coarse_start, interpolation  # noqa: E402
@@ -19,12 +20,7 @@ from gyrorotor.solid.model import MODE_TOL, SolidModel  # noqa: E402
 
 AL = Material(68.9e9, 26e9, 2710.0)
 # the two Table 2.1 systems (bench_solid.py), on coarse meshes here
-SYSTEMS = {
-    "asymmetric": (RectangularTube(10e-3, 12.5e-3, 6e-3, 8.5e-3),
-                   Prism(10e-3, 15e-3, 20e-3, 2710.0)),
-    "symmetric": (RectangularTube(10.4e-3, 10.4e-3, 6e-3, 6e-3),
-                  Prism(10e-3, 17.1e-3, 17.1e-3, 2710.0)),
-}
+SYSTEMS = {name: table_2_1_geometry(name) for name in ("asymmetric", "symmetric")}
 
 
 def _basis(section, size, kind):
