@@ -186,7 +186,8 @@ def main() -> None:
           f"(error {r['error']:.1e}); import {r['import']:.1f} s, first call {r['first']:.1f} s, "
           f"Campbell diagram {r['campbell']:.1f} s")
     print(f"  ratio ROSS / gyrorotor: {r['campbell'] / t_g:.0f}x (Campbell diagrams alone); "
-          f"largest relative difference of the six frequencies over the 200 speeds {diff:.1e}")
+          f"largest relative difference of a gyrorotor frequency from the nearest ROSS one "
+          f"(over the six frequencies and 200 speeds) {diff:.1e}")
 
 
 if __name__ == "__main__":

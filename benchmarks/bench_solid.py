@@ -8,7 +8,8 @@ Prints, each line with ``os.getloadavg()`` (the machine is shared, timings are n
    peak memory is its own: ``SolidModel.from_geometry(...)`` + ``stationary_modes(8)``
    with the phase breakdown (mesh, element integration and sparse pattern, restriction and
    rigid tie, factorisation, static solve, K_sigma, eigen-solve, mode kinds), once with
-   ARPACK (the previous path) and once with the default (above ``BLOCK_MIN`` unknowns the
+   ARPACK at ``MODE_TOL`` (the previous path, which ran ARPACK at tol 1e-12, about 40
+   solves instead of 33) and once with the default (above ``BLOCK_MIN`` unknowns the
    block Krylov from a coarse model's modes), side by side, with the eigen-solver's block
    solves, columns and largest residual;
 3. **before / after** of each change, on the asymmetric system's K and M at the same
@@ -105,8 +106,9 @@ def _at_rest(name, h, threads, path, queue):
     t = time.perf_counter()
     modes = m.stationary_modes(8)
     tmodes = time.perf_counter() - t
-    tk, _ = _time(lambda: [classify(m, modes.shapes[:, j]) for j in range(8)])
     total = time.perf_counter() - t0
+    # the mode kinds again, alone: stationary_modes classified them once inside tmodes
+    tk, _ = _time(lambda: [classify(m, modes.shapes[:, j]) for j in range(8)])
     phases = dict(m.matrices.timings)
     phases["mesh+other"] = tb - sum(m.matrices.timings.values())
     phases["eigen"] = tmodes - tk
@@ -304,7 +306,7 @@ def _small() -> None:
 
 def _rest(h: float, threads: list) -> None:
     print(f"2. at rest, element size {h * 1e3:g} mm, hex20, rigid tip: from_geometry + "
-          f"stationary_modes(8) (child process each), ARPACK (the previous path) and the "
+          f"stationary_modes(8) (child process each), ARPACK at MODE_TOL and the "
           f"default (block Krylov from a {solid_model.COARSE_FACTOR:g}x coarser model above "
           f"{solid_model.BLOCK_MIN} unknowns) side by side:")
     order = ("mesh+other", "elements", "tie", "factor", "static", "K_sigma", "eigen", "kinds")

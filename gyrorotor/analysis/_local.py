@@ -39,6 +39,7 @@ GUARD = 2  # extra basis vectors beyond the wanted ones
 _RTOL = 1e-13  # relative change of the characteristic coefficients at convergence
 _MAXITER = 40
 _ETA = 1e-15  # backward error of the Ritz pairs in the pencil at which one step suffices
+_SETTLED_ETA = 1e-10  # backward error a settled iteration must also have reached
 
 
 @dataclass(frozen=True)
@@ -109,6 +110,7 @@ def _cmul(A: np.ndarray, X: np.ndarray) -> np.ndarray:
 
 
 def _pencil(model: Discretisation, speed: float, s: complex) -> np.ndarray:
+    """``P(s) = s^2 M + s W G + K - W^2 C``, built from real products."""
     a, b, W = s.real, s.imag, float(speed)
     K = model.K - (W * W) * model.C
     re = (a * a - b * b) * model.M + (a * W) * model.G + K
@@ -161,12 +163,16 @@ def cluster(
     Returns
     -------
     Cluster or None
-        None when the iteration did not converge in ``_MAXITER`` steps.
+        None when the iteration did not converge in ``_MAXITER`` steps, or the
+        pencil at the shift is singular or not finite.
 
     Notes
     -----
-    The iteration stops when the coefficients of ``prod (lambda - values)``
-    change by less than ``_RTOL`` (relative) in one step.
+    The iteration stops when the backward error of the wanted Ritz pairs in
+    the pencil reaches ``_ETA``, or when the coefficients of ``prod (lambda -
+    values)`` change by less than ``_RTOL`` (relative) in one step and the
+    backward error is below ``_SETTLED_ETA`` (a slowly converging iteration
+    also settles).
     """
     n = model.ndof
     p = k + GUARD
@@ -205,7 +211,8 @@ def cluster(
                 weight = (1.0 + np.max(np.abs(theta))) ** np.arange(k + 1)
             q = U @ Y[:, order]
             settled = previous is not None and np.all(np.abs(poly - previous) <= _RTOL * weight)
-            if settled or _backward_error(stack, scale, theta, q) <= _ETA:
+            eta = _backward_error(stack, scale, theta, q)
+            if (settled and eta <= _SETTLED_ETA) or eta <= _ETA:
                 q = q / np.linalg.norm(q, axis=0)
                 return Cluster(W, shift, theta, q, poly, V, step)
             previous = poly

@@ -113,9 +113,17 @@ class PairSearch:
 
         def probe(m: float) -> float | None:
             c = self.solve(m)
-            return None if c is None else c.discriminant
+            if c is None:
+                return None
+            disc = c.discriminant
+            # two stable values well apart must be the opposite-signature pair (else another
+            # branch came nearer the shift); close to the collision the signatures blur
+            apart = -disc > (1e-3 * (1.0 + float(np.mean(np.abs(c.values))))) ** 2
+            if apart and sorted(c.krein(self.model)) != [-1, 1]:
+                return None
+            return disc
 
-        return _illinois(x, y, fx, fy, lambda y: width(y), lambda y: 0.5 * width(y), probe)
+        return _illinois(x, y, fx, fy, width, lambda y: 0.5 * width(y), probe)
 
     def crossing(
         self, x: float, y: float, gx: float, gy: float, tol: float

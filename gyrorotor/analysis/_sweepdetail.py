@@ -125,10 +125,11 @@ def veering_regions(
     signature, the gap doubles within ``window`` grid steps on both sides,
     and there the orbit indices are clear (``|index| > 0.5``) and opposite,
     with the signs exchanged between the two sides.  The minimum
-    is then refined by a bounded scalar search on the squared gap, evaluated
-    by partial solves of the pair (:class:`_LocalGap`; the sorted full
-    spectrum where they fail).  Returns ``(speed, gap, lower label, upper
-    label)``, the number of full solves and that of partial ones.
+    is then refined on the squared gap: by two local three-point fits on
+    partial solves of the pair (:meth:`_LocalGap.minimum`), or by a bounded
+    scalar search on the sorted full spectrum where those fail.  Returns
+    ``(speed, gap, lower label, upper label)``, the number of full solves and
+    that of partial ones.
     """
     S, B = lam.shape
     w = lam.imag
@@ -230,7 +231,8 @@ class _LocalGap:
         (a, b, c), (fa, fb, fc) = xs, fs
         u = b + _vertex_step(b - a, c - b, fa, fb, fc)
         f_min = fb
-        for h in (1e-2, 3e-4):
+        span = 0.25 * min(b - a, c - b)  # fine grids: steps that fit in the grid cells
+        for h in (min(1e-2, span), min(3e-4, 0.03 * span)):
             for _ in range(4):
                 if not a < u - h < u + h < c:
                     raise _NotLocal()

@@ -7,10 +7,12 @@ swap order (they veer, so they cannot cross), is resolved by linking through
 the midpoint speed,
 recursively, to ``MAX_DEPTH`` halvings (fewer where a branch is unstable: at a
 coalescence the two eigenvectors become parallel and no step is small enough).
-A confident link whose only flaw is such a swap is settled without halving:
-partial solves of the pair find its smallest gap (:func:`_closest_gap2`); a
-positive one is a veering (the branches keep their frequency order), a
-closing one a true crossing (the assignment by eigenvectors stands).
+Such a swap is first settled without halving: partial solves of the pair
+find its smallest gap (:func:`_closest_gap2`); a positive one is a veering
+(the branches keep their frequency order), a closing one a true crossing
+(the assignment by eigenvectors stands).  The link is then confident if the
+other rows are (the swapping rows take no part); if a partial solve cannot
+decide, the step is halved as before.
 A branch that leaves a flutter region continues with the Krein signature it
 had before entering it, which makes the assignment through the coalescence
 independent of the grid.
@@ -87,7 +89,7 @@ _GAP_STEPS = 8  # partial solves allowed for one smallest gap
 
 def _closest_gap2(
     model: Discretisation, a: Spectrum, b: Spectrum, wa: np.ndarray, wb: np.ndarray,
-    counter: list[int],
+    counter: list[int], signature: int = 0,
 ) -> float | None:
     """Smallest squared gap of a swapping pair between ``a`` and ``b``, by partial solves.
 
@@ -95,8 +97,9 @@ def _closest_gap2(
     gap is quadratic in the speed through both a veering (``s^2 (W - W0)^2 +
     g^2``) and a true crossing (``g = 0``), so successive parabolic
     interpolation from the two ends converges in a few partial solves.  None
-    when the partial solves do not find a stable pair or the search leaves
-    the interval.
+    when the partial solves do not find a stable pair (of Krein signature
+    ``signature`` when it is given), when the search leaves the interval, or
+    when it has not converged in ``_GAP_STEPS`` solves.
     """
     x0, x1 = a.speed, b.speed
     ma, mb = 0.5 * float(wa.sum()), 0.5 * float(wb.sum())
@@ -113,6 +116,8 @@ def _closest_gap2(
             np.abs(c.values.real) > REAL_TOL * np.abs(c.values)
         ):
             return None
+        if signature and np.any(c.krein(model) != signature):
+            return None  # another branch came nearer the shift than the pair
         basis = c.basis
         xs.append(x)
         fs.append(float(c.values[0].imag - c.values[1].imag) ** 2)
@@ -125,9 +130,9 @@ def _closest_gap2(
         if not x0 < nxt < x1:
             return None
         if abs(nxt - x) <= 1e-6 * (x1 - x0):
-            break
+            return float(min(fs))
         x = nxt
-    return float(min(fs))
+    return None
 
 
 def _unswap(
@@ -144,14 +149,18 @@ def _unswap(
     out = cols.copy()
     for i, j in _swaps(a, b, rows, cols):
         wa = a.eigenvalues[rows[[i, j]]].imag
-        wb = b.eigenvalues[cols[[i, j]]].imag
-        g2 = _closest_gap2(model, a, b, wa, wb, counter)
+        if (wa[0] - wa[1]) * (b.eigenvalues[out[i]].imag - b.eigenvalues[out[j]].imag) >= 0:
+            continue  # already in order after an earlier swap of the group
+        wb = b.eigenvalues[out[[i, j]]].imag
+        g2 = _closest_gap2(model, a, b, wa, wb, counter, int(a.krein[rows[i]]))
         if g2 is None:
             return None
         if g2 > CROSSING_GAP2 * (1.0 + float(np.mean(wa)) ** 2):
-            out[i], out[j] = cols[j], cols[i]
-    if _veers_across(a, b, rows, out) and not np.array_equal(out, cols):
+            out[i], out[j] = out[j], out[i]
+    if np.unique(out).size != out.size:
         return None
+    if _veers_across(a, b, rows, out) and not np.array_equal(out, cols):
+        return None  # some pairs veer, others cross, in one step: let halving decide
     return out
 
 

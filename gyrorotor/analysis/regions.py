@@ -217,9 +217,12 @@ def refine_cell(
     -------
     transitions : list of Transition
     solves : int
+        Full eigen-solves; the result's ``.partial`` attribute counts the
+        partial solves (two eigenvalues near a shift).
     exhausted : bool
         True when the cell used up its budget (``BUDGET + PER_EVENT`` per
-        event found) of eigen-solves; the transitions are then incomplete.
+        event found) of full and partial solves; the transitions are then
+        incomplete.
     events : int
         Boundaries and crossings found.
 
@@ -272,14 +275,14 @@ def refine_cell(
 def _lone_critical(cell: Cell, sequences: tuple[tuple[int, ...], tuple[int, ...]]) -> bool:
     """Is the cell's only event the divergence boundary at its one critical speed?
 
-    True when the end states differ by one diverging branch (same flutter), the
+    True when the end states differ by one diverging branch (no flutter), the
     critical speed lies more than ``DELTA`` inside, and the signature sequence
     of the stable end without its lowest branch (the one through zero
     frequency) is that of the diverging end.
     """
     b, a = cell.before, cell.after
-    if len(cell.critical) != 1 or b.flutter != a.flutter or abs(b.divergence - a.divergence) != 1:
-        return False
+    if len(cell.critical) != 1 or b.flutter or a.flutter or abs(b.divergence - a.divergence) != 1:
+        return False  # (with flutter, the fluttering frequencies would need a check too)
     c = cell.critical[0]
     if not cell.start < c - DELTA < c + DELTA < cell.end:
         return False
@@ -473,7 +476,7 @@ def find_transitions(
             ConvergenceWarning,
             stacklevel=4,
         )
-    partial = sum(getattr(r, "partial", 0) for r in results)
+    partial = sum(getattr(r, "partial", 0) for r in results)  # a stand-in may give a plain tuple
     return _Counted((found, sum(r[1] for r in results)), partial)
 
 

@@ -94,9 +94,9 @@ class StabilityRegions:
     regions: tuple[rg.Region, ...]
     unusual: tuple[Unusual, ...]
     solves: int
-    partial_solves: int = 0
     error_estimate: float | None = None
     knob: str = ""
+    partial_solves: int = 0
 
     @property
     def divergence(self) -> tuple[tuple[float, float], ...]:

@@ -204,9 +204,9 @@ class SpeedSweep:
     unusual: tuple[Unusual, ...]
     method: str
     solves: int
-    partial_solves: int = 0
     error_estimate: float | None = None
     resolution: str = ""
+    partial_solves: int = 0
 
     @property
     def frequencies(self) -> np.ndarray:

@@ -308,10 +308,11 @@ class SolidModel:
             try:
                 vals, vecs, _ = block_eigsh(mats.K, mats.M, mats.solve, count, tol=MODE_TOL,
                                             maxiter=BLOCK_STEPS, start=start)
-            except ConvergenceWarning:
-                return None
+            except (ConvergenceWarning, np.linalg.LinAlgError):
+                return None  # ARPACK instead
         # the coarse mesh is stiffer: a fine frequency far above the coarse one of the same
-        # index means a missed mode (e.g. one copy of a double mode), so ARPACK runs instead
+        # index means a missed mode (e.g. one copy of a double mode), so ARPACK runs instead.
+        # A heuristic: a mode missed inside a cluster closer than 2 % would pass.
         hz = np.sqrt(np.maximum(vals, 0.0)) / (2 * np.pi)
         if vals.size < count or np.any(hz > 1.02 * cmodes.frequencies_hz[:vals.size]):
             return None

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import weakref
 from collections.abc import Iterator
 from typing import Literal
 
@@ -57,7 +58,10 @@ def _cores() -> int:
 
 
 def default_threads() -> int:
-    """MKL threads for a new factorisation: every core if the machine is idle, else one.
+    """MKL threads for a new factorisation: ``MKL_NUM_THREADS`` if set, else by load.
+
+    Without ``MKL_NUM_THREADS``: every core if the machine is idle, else one.
+    The thread count changes the factor only by round-off (1e-16 measured).
 
     Measured on this 2-core machine (1 mm meshes): idle (load 1.1), 2 threads
     factor the symmetric system in 9.4 s against 16.4 s with one; busy (load
@@ -76,11 +80,40 @@ def default_threads() -> int:
     True
     """
     cores = _cores()
+    wanted = os.environ.get("MKL_NUM_THREADS", "").strip()
+    if wanted.isdigit() and int(wanted) > 0:
+        return min(int(wanted), cores)
     try:
         busy = os.getloadavg()[0]
     except (AttributeError, OSError):  # no load average on this platform
         return 1
     return cores if busy < cores - 0.5 else 1
+
+
+_MKL_RT: list[str] = []  # the MKL runtime pypardiso found first (its path)
+
+
+@contextlib.contextmanager
+def _mkl_rt_named() -> Iterator[None]:
+    """Name the MKL runtime found before in ``PYPARDISO_MKL_RT`` while a solver is made.
+
+    pypardiso searches sys.prefix for it on every new solver (0.8 s here) unless
+    its documented variable names the library.  The variable is restored after.
+    """
+    if not _MKL_RT or "PYPARDISO_MKL_RT" in os.environ:
+        yield
+        return
+    os.environ["PYPARDISO_MKL_RT"] = _MKL_RT[0]
+    try:
+        yield
+    finally:
+        os.environ.pop("PYPARDISO_MKL_RT", None)
+
+
+def _remember_mkl_rt(solver: object) -> None:
+    name = getattr(getattr(solver, "libmkl", None), "_name", None)
+    if not _MKL_RT and isinstance(name, str) and os.path.isfile(name):
+        _MKL_RT.append(name)
 
 
 @contextlib.contextmanager
@@ -230,12 +263,11 @@ class Factorisation:
             self._upper = sp.triu(self.A, format="csr")
             self._upper.sort_indices()
             mtype = 2 if definite else -2
-            self._pardiso = pypardiso.PyPardisoSolver(mtype=mtype)
-            # pypardiso searches sys.prefix for mkl_rt on every new solver (0.8 s here) unless
-            # its documented variable names the library: name the one it found
-            name = getattr(getattr(self._pardiso, "libmkl", None), "_name", None)
-            if isinstance(name, str) and os.path.isfile(name):
-                os.environ.setdefault("PYPARDISO_MKL_RT", name)
+            with _mkl_rt_named():
+                self._pardiso = pypardiso.PyPardisoSolver(mtype=mtype)
+            _remember_mkl_rt(self._pardiso)
+            # pypardiso keeps the factor until told: free it with this object
+            weakref.finalize(self, self._pardiso.free_memory, True)
             self.vbsr = _pardiso_vbsr(self._pardiso, mtype)
             with mkl_threads(self._pardiso.libmkl, self.threads):
                 self._pardiso.factorize(self._upper)
@@ -278,6 +310,10 @@ class Factorisation:
         (2, 2)
         """
         b = np.asarray(b, dtype=float)
+        if b.ndim not in (1, 2) or b.shape[0] != self.A.shape[0]:
+            raise ValueError(f"b has shape {b.shape}; expected ({self.A.shape[0]},) or "
+                             f"({self.A.shape[0]}, k) for this {self.A.shape[0]} x "
+                             f"{self.A.shape[0]} matrix")
         x = np.asarray(self._raw(b)).reshape(b.shape)
         if not self.refine:
             return x

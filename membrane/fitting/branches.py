@@ -236,7 +236,7 @@ def relaxation_stress(material: ViscoelasticMaterial, time: Any, stretch: float)
     material : ViscoelasticMaterial
         The material (times nondimensional, or seconds with ``time`` in seconds).
     time : array_like or Quantity
-        Times after the step.
+        Times after the step: finite, >= 0, a number or a 1-D array.
     stretch : float
         The held equibiaxial stretch.
 
@@ -244,6 +244,11 @@ def relaxation_stress(material: ViscoelasticMaterial, time: Any, stretch: float)
     -------
     ndarray
         The stress at each time (one direction).
+
+    Raises
+    ------
+    ValueError
+        For a negative or non-finite time, a 2-D time array or a stretch <= 0.
 
     Examples
     --------
@@ -258,8 +263,8 @@ def relaxation_stress(material: ViscoelasticMaterial, time: Any, stretch: float)
     physical = is_quantity(time)
     t = np.asarray(nondimensional(time, "time", 1.0, "time") if physical else time, dtype=float)
     if t.ndim > 1 or not np.all(np.isfinite(t)) or np.any(t < 0):
-        raise ValueError(f"relaxation_stress: time must be a 1-D array of finite times >= 0 "
-                         f"after the step, got {time!r}")
+        raise ValueError(f"relaxation_stress: time must be finite times >= 0 after the step "
+                         f"(a number or a 1-D array), got {time!r}")
     t = np.atleast_1d(t)
     lam = real("relaxation_stress", "stretch", stretch, positive=True)
     tables = _reference_solutions(template, lam, t)

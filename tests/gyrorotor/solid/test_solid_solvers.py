@@ -1,6 +1,8 @@
 """Sparse factorisations of gyrorotor.solid.solvers: PARDISO's direct block solve and its
 fallbacks, MKL threads, the block eigen-solver's convergence report."""
 
+import os
+
 import numpy as np
 import pytest
 import scipy.sparse as sp
@@ -159,6 +161,7 @@ def test_pattern_kron_rejects_a_full_row():
                                                    (3.0, 2, 1), (0.0, 1, 1), (2.0, 4, 4)])
 def test_default_threads_use_every_core_only_on_an_idle_machine(monkeypatch, load, cores,
                                                                 expected):
+    monkeypatch.delenv("MKL_NUM_THREADS", raising=False)
     monkeypatch.setattr(solvers.os, "getloadavg", lambda: (load, load, load))
     monkeypatch.setattr(solvers, "_cores", lambda: cores)
     assert solvers.default_threads() == expected
@@ -180,3 +183,27 @@ def test_stationary_modes_report_their_residuals():
     lam = (modes.frequencies_hz[0] * 2 * np.pi) ** 2
     assert np.linalg.norm(K @ x - lam * (M @ x)) / np.linalg.norm(K @ x) == pytest.approx(
         modes.residuals[0], rel=1e-3, abs=1e-13)
+
+
+def test_mkl_num_threads_is_respected(monkeypatch):
+    monkeypatch.setattr(solvers.os, "getloadavg", lambda: (0.0, 0.0, 0.0))
+    monkeypatch.setattr(solvers, "_cores", lambda: 2)
+    monkeypatch.setenv("MKL_NUM_THREADS", "1")
+    assert solvers.default_threads() == 1
+
+
+@pytest.mark.parametrize("name", solvers.available())
+@pytest.mark.parametrize("shape", [(3,), (8, 2), (6, 1, 1)])
+def test_a_right_hand_side_of_the_wrong_shape_is_refused(name, shape):
+    # the direct PARDISO call skips pypardiso's checks: it read out of bounds before
+    fac = factorize(sp.identity(6, format="csr") * 2.0, name)
+    with pytest.raises(ValueError, match="b has shape"):
+        fac.solve(np.ones(shape))
+
+
+def test_the_mkl_library_variable_does_not_outlive_the_solver():
+    pytest.importorskip("pypardiso")
+    before = os.environ.get("PYPARDISO_MKL_RT")
+    for _ in range(2):
+        factorize(sp.identity(30000, format="csr") * 2.0, "pardiso")
+    assert os.environ.get("PYPARDISO_MKL_RT") == before
