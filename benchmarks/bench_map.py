@@ -87,7 +87,7 @@ def run(size: int, per_value: bool, repeat: int) -> None:
 
 if __name__ == "__main__":
     warnings.simplefilter("ignore")  # n = 12 maps warn about their (true) error estimates
-    sizes = [int(a) for a in sys.argv[1:] if not a.startswith("--")] or [2, 4, 8, 24]
+    sizes = [int(a) for a in sys.argv[1:] if not a.startswith("--")] or [2, 8, 24, 40]
     print(f"stability map (alpha, ASYMMETRIC, n = {N}, {SPEEDS.size} speeds), "
           f"{WORKERS} workers on {os.cpu_count()} cores")
     for size in sizes:
