@@ -26,7 +26,7 @@ from concurrent.futures import Executor
 import numpy as np
 
 from gyrorotor._blas import pin_worker_blas
-from gyrorotor.analysis._local import cluster
+from gyrorotor.analysis._pairs import PairSearch
 from gyrorotor.analysis._spectrum import REAL_TOL, Spectrum, confident_except, link, solve
 from gyrorotor.model.discretisation import Discretisation
 
@@ -102,23 +102,18 @@ def _closest_gap2(
     when it has not converged in ``_GAP_STEPS`` solves.
     """
     x0, x1 = a.speed, b.speed
-    ma, mb = 0.5 * float(wa.sum()), 0.5 * float(wb.sum())
-    basis = None
+    search = PairSearch(model, (x0, x1), (0.5 * float(wa.sum()), 0.5 * float(wb.sum())),
+                        lambda: counter.__setitem__(1, counter[1] + 1))
     xs = [x0, x1]
     fs = [float(np.ptp(wa)) ** 2, float(np.ptp(wb)) ** 2]
     x = 0.5 * (x0 + x1)
     for _ in range(_GAP_STEPS):
-        counter[1] += 1
-        t = (x - x0) / (x1 - x0)
-        c = cluster(model, x, 1j * (ma + t * (mb - ma)), 2, start=basis)
+        c = search.solve(x)
         # a stable pair: both on the imaginary axis (the gap may close at a true crossing)
-        if c is None or np.any(c.values.imag <= 0) or np.any(
-            np.abs(c.values.real) > REAL_TOL * np.abs(c.values)
-        ):
+        if c is None or np.any(np.abs(c.values.real) > REAL_TOL * np.abs(c.values)):
             return None
         if signature and np.any(c.krein(model) != signature):
             return None  # another branch came nearer the shift than the pair
-        basis = c.basis
         xs.append(x)
         fs.append(float(c.values[0].imag - c.values[1].imag) ** 2)
         best = np.argsort(fs)[:3]

@@ -11,7 +11,7 @@ harmonic balance.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -144,8 +144,7 @@ class PiecewiseWaveform:
         >>> PiecewiseWaveform.square(0.2, 0.01).scaled(ac=0.02).ac
         0.02
         """
-        return PiecewiseWaveform(self.dc if dc is None else dc, self.ac if ac is None else ac,
-                                 self.switches, self.levels)
+        return replace(self, dc=self.dc if dc is None else dc, ac=self.ac if ac is None else ac)
 
     def fourier(self, harmonics: int) -> Waveform:
         """Fourier series truncated at ``harmonics`` (exact coefficients), for harmonic balance.

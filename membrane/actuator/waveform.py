@@ -10,7 +10,7 @@ even a pure ``DC + AC`` voltage forces at Omega and 2 Omega.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -161,5 +161,4 @@ class Waveform:
         >>> Waveform(0.2, 0.01).scaled(ac=0.02).ac
         0.02
         """
-        return Waveform(self.dc if dc is None else dc, self.ac if ac is None else ac,
-                        cos=self.cos, sin=self.sin)
+        return replace(self, dc=self.dc if dc is None else dc, ac=self.ac if ac is None else ac)

@@ -100,7 +100,7 @@ def both_paths():
     m = galerkin(ASYMMETRIC, n=12)
     fast = sweep(m, grid, tol=None)
     with pytest.MonkeyPatch.context() as mp:
-        for module in (_pairs, _sweepdetail, _tracking):
+        for module in (_pairs, _sweepdetail):  # the tracking solves through _pairs
             mp.setattr(module, "cluster", lambda *args, **kwargs: None)
         slow = sweep(m, grid, tol=None)
     return fast, slow
