@@ -113,3 +113,20 @@ def test_presets_have_scales_and_reproduce_the_published_frequencies():
     assert 800 < m.frequencies_hz[0] < 815  # ANSYS 807.3 Hz (3-D FEM)
     with pytest.raises(TypeError):
         g.TABLE_2_1["symmetric"] = g.SYMMETRIC
+
+
+@pytest.mark.parametrize("name, error", [("square", ValueError), ("Symmetric", ValueError),
+                                         (None, ValueError)])
+def test_table_2_1_geometry_rejects_an_unknown_system(name, error):
+    from gyrorotor.model.params import table_2_1_geometry
+
+    with pytest.raises(error, match=r"system=.* is unknown; valid: 'symmetric', 'asymmetric'"):
+        table_2_1_geometry(name)
+
+
+def test_table_2_1_geometry_builds_the_presets():
+    from gyrorotor.model.params import TABLE_2_1, from_geometry, table_2_1_geometry
+
+    section, body = table_2_1_geometry("symmetric")
+    p = from_geometry(section, 0.08, g.Material(68.9e9, 26e9, 2710.0, poisson=0.3), body)
+    assert p == TABLE_2_1["symmetric"]
